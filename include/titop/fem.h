@@ -22,6 +22,7 @@
  *   titop_fem_read_op4(path, &S)                          every matrix of an OUTPUT4 file (text or binary)
  *   titop_fem_read_op4_named(path, name, &A)              one matrix of an OUTPUT4 file
  *   titop_fem_read_dmig(path, &S), titop_fem_read_dmig_named(path, name, &A)   DMIG punch
+ *   titop_fem_read(path, format, name, &A)               any of the four, format from extension or content
  *   titop_fem_matset_count / name / get / find / take     the named matrices of one file
  *   titop_f06_read(path, &F), titop_f06_free(F)           f06 tables
  *   titop_f06_get_gpwg(F, &g)                             grid-point weight generator
@@ -191,6 +192,19 @@ TITOP_API titop_status titop_fem_read_dmig(const char *path, titop_fem_matset **
 TITOP_API titop_status titop_fem_read_dmig_mem(const char *label, const void *data, size_t size,
                                                titop_fem_matset **out);
 TITOP_API titop_status titop_fem_read_dmig_named(const char *path, const char *name, titop_spmat **out);
+
+/* titop_fem_read -- one matrix from a Matrix Market, Harwell-Boeing, OUTPUT4 or DMIG file.
+ * Purpose:   the reader for a user-named file: format "mtx", "hb", "op4" or "dmig"; NULL: from
+ *            the extension (.mtx; .rsa .rb .hb; .op4; .pch .dmig .bdf .dat), else from the content
+ *            (Matrix Market banner, a DMIG card, a binary record, a Harwell-Boeing type code on
+ *            line 3, else text OUTPUT4). name: the matrix of an OUTPUT4 or punch file (NULL: the
+ *            file must hold exactly one).
+ * Returns:   as the format's reader; TITOP_E_ARG (unknown format; a name for a one-matrix format;
+ *            no name for a file of several matrices, listing them); TITOP_E_IO.
+ * Ownership: caller frees *out.
+ * Verified:  tests/cli/test_cli_fem.py (OP4 by content, DMIG by name), tests/io/test_io_spec_fem.c.
+ */
+TITOP_API titop_status titop_fem_read(const char *path, const char *format, const char *name, titop_spmat **out);
 
 /* Named-matrix sets: count, i-th name and matrix (borrowed, valid until the set is freed),
  * lookup by name (TITOP_E_UNKNOWN_NAME lists the names present), and take = a copy the caller owns. */

@@ -18,6 +18,7 @@
 
 #include "titop/channels.h"
 #include "titop/elements.h"
+#include "titop/fem.h"
 #include "titop/spec.h"
 
 /* ---- JSON paths --------------------------------------------------------------------- */
@@ -66,7 +67,8 @@ typedef struct spec_store {
 } spec_store;
 
 typedef enum spec_elem_kind {
-  SPEC_RIGID, SPEC_POINT_MASS, SPEC_MASSLESS, SPEC_FLEXIBLE, SPEC_BEAM, SPEC_ISOLATOR, SPEC_PMA, SPEC_WHEEL, SPEC_TANK
+  SPEC_RIGID, SPEC_POINT_MASS, SPEC_MASSLESS, SPEC_FLEXIBLE, SPEC_BEAM, SPEC_ISOLATOR, SPEC_PMA, SPEC_WHEEL, SPEC_TANK,
+  SPEC_FEM /* modal data in elem.modal, as SPEC_BEAM */
 } spec_elem_kind;
 
 /* A body's physical description, exactly what its element constructor was given (quantities:
@@ -123,6 +125,37 @@ struct titop_spec {
   size_t nmount;
   spec_mount *mounts;
 };
+
+/* ---- body descriptions (spec_qty.c, spec_bodies.c, spec_modal.c) ---------------------- */
+
+/* Keep a malloc'd array / an LFT with the body (freed with the spec). */
+titop_status spec__store_keep(const titop_spec *s, spec_path *p, spec_store *a, void *ptr);
+titop_status spec__keep_lft(const titop_spec *s, spec_path *p, spec_store *a, titop_lft *l);
+const cJSON *spec__field(const cJSON *o, const char *key);
+/* A quantity from a JSON value (number, parameter name, expression); the LFT kept in a. */
+titop_status spec__qty_of(const titop_spec *s, const cJSON *n, spec_path *p, spec_store *a, titop_qty *q);
+/* Field `key` of o as a quantity; def when absent (NULL def: required). */
+titop_status spec__qty_field(const titop_spec *s, const cJSON *o, const char *key, const titop_qty *def,
+                             spec_path *p, spec_store *a, titop_qty *q);
+/* The extreme values of a quantity over the parameter box. */
+titop_status spec__qty_bounds(const titop_qty *q, double *lo, double *hi);
+/* A quantity > 0 (strict) or >= 0 over the whole parameter box (key: the field, or NULL). */
+titop_status spec__sign_check(const titop_spec *s, const titop_qty *q, int strict, spec_path *p, const char *key);
+/* Quantities from an array or a file of numbers (lengths a1 or a2; 0: any up to cap). */
+titop_status spec__qvec_field(const titop_spec *s, const cJSON *o, const char *key, size_t a1, size_t a2, size_t cap,
+                              spec_path *p, spec_store *a, titop_qty *q, size_t *count);
+titop_status spec__qvec3_field(const titop_spec *s, const cJSON *o, const char *key, spec_path *p, spec_store *a,
+                               titop_qty q[3]);
+/* Inertia [3] or [6]: nominal positive definite (or all zero when allow_zero). */
+titop_status spec__inertia_field(const titop_spec *s, const cJSON *o, const char *key, int allow_zero, spec_path *p,
+                                 spec_store *a, titop_qty j[6]);
+titop_ports spec__ports_of(const spec_body *b);
+/* Construct body i (its element, the joint, the description kept in elem). */
+titop_status spec__construct_body(titop_spec *s, size_t i, spec_path *p);
+/* Flexible bodies (spec_modal.c). */
+titop_status spec__make_flexible(titop_spec *s, spec_body *b, spec_path *p, spec_store *a, titop_body **out);
+titop_status spec__make_beam(titop_spec *s, spec_body *b, spec_path *p, spec_store *a, titop_body **out);
+titop_status spec__make_fem(titop_spec *s, spec_body *b, spec_path *p, spec_store *a, titop_body **out);
 
 /* The description of body i (NULL if i is out of range). */
 const spec_elem *spec__elem(const titop_spec *s, size_t i);
@@ -237,5 +270,12 @@ long spec__find_param(const titop_spec *s, const char *name);
  * column-major, caller frees *out. want_rows / want_cols 0 mean any. */
 titop_status spec__matrix(const titop_spec *s, const cJSON *node, size_t want_rows, size_t want_cols, spec_path *p,
                           double **out, size_t *rows, size_t *cols);
+
+/* Path of a data file named in the spec: relative to the spec's directory. */
+void spec__data_path(const titop_spec *s, const char *name, char *buf, size_t cap);
+
+/* A sparse FE matrix field {"file", "format", "matrix"} (Matrix Market, Harwell-Boeing, OUTPUT4,
+ * DMIG punch); real. Caller frees *out. */
+titop_status spec__fe_matrix(const titop_spec *s, const cJSON *node, spec_path *p, titop_spmat **out);
 
 #endif

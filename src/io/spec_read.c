@@ -17,8 +17,6 @@
 #define SAME_REL 1e-12 /* two declarations of one parameter agree when within this relative difference */
 #define UNIT_TOL 1e-9  /* a direction must be within this of unit length after normalisation's input check */
 
-titop_status spec__construct_body(titop_spec *s, size_t i, spec_path *p);
-
 static const spec_const BUILTINS[] = {{"pi", 3.14159265358979323846},
                                       {"deg", 3.14159265358979323846 / 180.0},
                                       {"rpm", 3.14159265358979323846 / 30.0}};
@@ -497,9 +495,11 @@ static titop_status read_bodies(titop_spec *s, spec_path *p) {
 }
 
 /* A port can be created at any point of a body whose ports move rigidly (every element but
- * an inline flexible body, whose ports need their mode shapes; a beam's must be on a node). */
+ * an inline flexible body, whose ports need their mode shapes, and an FE body, whose ports need
+ * their tied DOFs; a beam's must be on a node). */
 static int rigid_like(const cJSON *body) {
-  return strcmp(cJSON_GetObjectItemCaseSensitive(body, "type")->valuestring, "flexible") != 0;
+  const char *t = cJSON_GetObjectItemCaseSensitive(body, "type")->valuestring;
+  return strcmp(t, "flexible") != 0 && strcmp(t, "fem") != 0;
 }
 
 /* A sensor or thruster: its body, and the port it uses (declared and free, or created). */

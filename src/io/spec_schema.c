@@ -287,12 +287,44 @@ static const spec_field F_TANK[] = {
     {"modes", &T_SLOSHES, 0, "sloshing modes"},
     END_FIELDS};
 
+static const char *const E_FEM_FMT[] = {"mtx", "hb", "op4", "dmig", NULL};
+static const spec_type T_FEM_FMT = {SK_ENUM, 0, 0, NULL, NULL, E_FEM_FMT, NULL, "FE matrix file format"};
+static const char *const E_CB_METHOD[] = {"auto", "dense", "sparse", NULL};
+static const spec_type T_CB_METHOD = {SK_ENUM, 0, 0, NULL, NULL, E_CB_METHOD, NULL, "Craig-Bampton path"};
+static const spec_field F_FEM_MAT[] = {
+    {"file", &T_STRING, REQ, "path relative to the spec"},
+    {"format", &T_FEM_FMT, 0, "mtx, hb (Harwell-Boeing), op4 (NASTRAN OUTPUT4), dmig (punch); default from the extension"},
+    {"matrix", &T_STRING, 0, "the matrix's name in an op4 or dmig file (e.g. KAA)"},
+    END_FIELDS};
+static const spec_type T_FEM_MAT = OBJECT(F_FEM_MAT, "a sparse FE matrix file");
+static const spec_field F_FEM_TIE[] = {
+    {"dof", &T_INT, REQ, "1-based DOF: the first of a grid's six (u_x u_y u_z theta_x theta_y theta_z), or one DOF"},
+    {"component", &T_INT, 0, "1..6: tie this single DOF (absent: the whole grid of 6)"},
+    {"position", &T_VEC3, REQ, "position of the grid, m (body frame)"},
+    END_FIELDS};
+static const spec_type T_FEM_TIE = OBJECT(F_FEM_TIE, "a grid (or one DOF) tied rigidly to a port (RBE2)");
+static const spec_type T_FEM_TIES = ARRAY(&T_FEM_TIE, "the DOFs tied to a port");
+static const spec_type T_FEM_TIEMAP = MAP(&T_FEM_TIES, "ties by port: P (the parent port) and every child port");
+static const spec_field F_FEM[] = {
+    PARENT_POINT,
+    {"stiffness", &T_FEM_MAT, REQ, "stiffness matrix K (free structure)"},
+    {"mass", &T_FEM_MAT, REQ, "mass matrix M"},
+    {"ties", &T_FEM_TIEMAP, REQ, "interface DOFs of each port"},
+    {"fem_modes", &T_INT, 0, "fixed-interface modes of the Craig-Bampton reduction (default 20)"},
+    {"method", &T_CB_METHOD, 0, "auto (default), dense or sparse (CHOLMOD + ARPACK)"},
+    {"damping", &T_QTY, 0, "modal damping ratio of every mode (default 0)"},
+    {"keep", &T_INT, 0, "cantilever modes kept, lowest first (default all)"},
+    {"select", &T_VEC, 0, "modes kept by number, 1 = lowest (instead of keep)"},
+    {"frequency_uncertainty", &T_FREQ_UNC, 0, "uncertain frequencies"},
+    END_FIELDS};
+
 static const spec_variant V_BODY[] = {
     {"rigid", F_RIGID, "rigid body with child ports"},
     {"point_mass", F_POINT_MASS, "point mass"},
     {"massless", F_MASSLESS, "massless branching body (pure kinematics)"},
     {"flexible", F_FLEXIBLE, "flexible body from modal data"},
     {"beam", F_BEAM, "3-D Euler-Bernoulli finite-element beam (flexible body)"},
+    {"fem", F_FEM, "flexible body from an FE model (K, M files) reduced by Craig-Bampton"},
     {"isolator", F_ISOLATOR, "6-DOF isolator carrying a moving mass"},
     {"pma", F_PMA, "proof-mass actuator"},
     {"wheel", F_WHEEL, "reaction wheel"},

@@ -548,8 +548,7 @@ static titop_status read_mtx(const titop_spec *s, const char *file, spec_path *p
   return st < 0 ? spec__wrap(s, p, st) : TITOP_OK;
 }
 
-/* Path of a data file: relative to the spec's directory. */
-static void data_path(const titop_spec *s, const char *name, char *buf, size_t cap) {
+void spec__data_path(const titop_spec *s, const char *name, char *buf, size_t cap) {
   if (name[0] == '/' || !s->dir || !s->dir[0])
     snprintf(buf, cap, "%s", name);
   else
@@ -566,7 +565,7 @@ titop_status spec__matrix(const titop_spec *s, const cJSON *node, size_t want_ro
     const cJSON *f = cJSON_GetObjectItemCaseSensitive(node, "file");
     const cJSON *fmt = cJSON_GetObjectItemCaseSensitive(node, "format");
     char file[1024];
-    data_path(s, f->valuestring, file, sizeof file);
+    spec__data_path(s, f->valuestring, file, sizeof file);
     const char *ext = strrchr(f->valuestring, '.');
     int mtx = fmt ? strcmp(fmt->valuestring, "mtx") == 0 : (ext && strcmp(ext, ".mtx") == 0);
     size_t l = spec__path_key(p, "file");
@@ -602,6 +601,24 @@ titop_status spec__matrix(const titop_spec *s, const cJSON *node, size_t want_ro
   *rows = nr;
   *cols = nc;
   return TITOP_OK;
+}
+
+titop_status spec__fe_matrix(const titop_spec *s, const cJSON *node, spec_path *p, titop_spmat **out) {
+  const cJSON *fmt = cJSON_GetObjectItemCaseSensitive(node, "format");
+  const cJSON *mat = cJSON_GetObjectItemCaseSensitive(node, "matrix");
+  char file[1024];
+  spec__data_path(s, cJSON_GetObjectItemCaseSensitive(node, "file")->valuestring, file, sizeof file);
+  titop_status st = titop_fem_read(file, fmt ? fmt->valuestring : NULL, mat ? mat->valuestring : NULL, out);
+  if (st >= 0 && titop_spmat_is_complex(*out))
+    st = titop__err_set(TITOP_E_SPEC, "titop_spec", "%s: a complex matrix (real K and M expected)", file);
+  if (st < 0) {
+    titop_spmat_free(*out);
+    *out = NULL;
+    size_t l = spec__path_key(p, "file");
+    st = spec__wrap(s, p, st);
+    spec__path_pop(p, l);
+  }
+  return st;
 }
 
 /* ---- quantities at a parameter set --------------------------------------------------- */
