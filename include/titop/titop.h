@@ -44,6 +44,7 @@
 #include "titop/elements.h"
 #include "titop/tree.h"
 #include "titop/channels.h"
+#include "titop/optics.h"
 #include "titop/spec.h"
 #include "titop/io.h"
 #include "titop/fem.h"

@@ -62,7 +62,7 @@ titop_status titop__qty_nominal(const char *func, const char *what, const titop_
 
 titop_status titop__qty_check_sign(const char *func, const char *what, const titop_qty *q, int strict,
                                    double *nominal) {
-  double v;
+  double v = 0.0;
   titop_status st = titop__qty_nominal(func, what, q, &v);
   if (st != TITOP_OK) return st;
   const char *rel = strict ? ">" : ">=";
