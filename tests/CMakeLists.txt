@@ -105,6 +105,14 @@ if(TITOP_SYSTEM_PYTHON)
   add_test(NAME cli.bad_specs COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_bad_specs.py)
   set_tests_properties(cli.bad_specs PROPERTIES LABELS "cli;interop" ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>")
+  # the analysis verbs (issue 7) against scipy/numpy dense solves and Octave's documented values
+  add_test(NAME cli.analysis COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_analysis.py)
+  set_tests_properties(cli.analysis PROPERTIES LABELS "cli;interop" ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>")
+  add_test(NAME cli.fem COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_fem.py)
+  set_tests_properties(cli.fem PROPERTIES LABELS "cli;interop"
+    ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>;TITOP_SHARED_DATA=${TITOP_SHARED_DATA}")
   add_test(NAME cli.octave COMMAND ${TITOP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_octave.py
     $<TARGET_FILE:titop_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_octave)
   set_tests_properties(cli.octave PROPERTIES LABELS "cli;interop" SKIP_RETURN_CODE 77)

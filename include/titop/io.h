@@ -8,6 +8,7 @@
  *   titop_io_write_mat(path, L, meta)       .mat: nominal A B C D, LFT Ap Bp Cp Dp (Delta channels
  *                                           first), nw, blk, BlockStructure, names, meta   [io-mat-1]
  *   titop_io_write_mat_ss(path, G)          .mat: plain A B C D and names                    [io-mat-ss]
+ *   titop_io_write_mat_arrays(path, n, vars, content)  .mat: named matrices and strings   [io-mat-arrays]
  *   titop_io_read_mat(path, &L)             a titop export, or any .mat with plain A B C D   [io-read-1]
  *   titop_io_write_samples(path, L, n, seed)  .mat: n evaluated models as 3-D arrays         [io-samples]
  *   titop_io_write_samples_cb(..., progress, user)  the same with a progress report per sample
@@ -103,6 +104,30 @@ TITOP_API titop_status titop_io_write_mat(const char *path, const titop_lft *a, 
  * Verified:  tests/io/test_io_mat.c (read back as an LFT with no Delta, bitwise).
  */
 TITOP_API titop_status titop_io_write_mat_ss(const char *path, const titop_ss *g);
+
+/* A variable of titop_io_write_mat_arrays: a rows x cols double matrix (column-major, leading
+ * dimension rows) or, when text is not NULL, a character row vector. */
+typedef struct titop_io_array {
+  const char *name;   /* a valid MATLAB name: a letter, then letters, digits, '_'; at most 63 */
+  size_t rows, cols;  /* 0 x 0 allowed */
+  const double *data; /* rows * cols values (NULL when empty or text) */
+  const char *text;   /* UTF-8 string, or NULL */
+} titop_io_array;
+
+/* titop_io_write_mat_arrays -- named matrices and strings in a MAT v5 file [io-mat-arrays].
+ * Purpose:   the file of a computation that is not a model (a Craig-Bampton reduction, the
+ *            modal data of a flexible body): vars in order, then meta (format, titop version,
+ *            content = `content`), written atomically as every titop .mat file.
+ * Arguments: path [in]; n, vars [in] (distinct valid names, not "meta"); content [in] a short
+ *            word naming what the file holds (e.g. "fem_cb"), or NULL ("arrays").
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (empty path, an invalid or repeated name, a
+ *            string not valid UTF-8); TITOP_E_NONFINITE (a NaN or Inf, naming the variable and
+ *            the entry); TITOP_E_OVERFLOW; TITOP_E_NOMEM; TITOP_E_IO.
+ * Cost:      O(file size). Ownership: nothing is retained.
+ * Verified:  tests/cli/test_cli_fem.py (scipy.io.loadmat reads every variable back).
+ */
+TITOP_API titop_status titop_io_write_mat_arrays(const char *path, size_t n, const titop_io_array *vars,
+                                                 const char *content);
 
 /* titop_io_write_samples -- export n evaluated samples of an uncertain model.
  * Purpose:   sample k (k = 0..n-1) is values_k = titop_lft_sample(a, seed, k) and

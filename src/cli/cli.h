@@ -27,6 +27,12 @@ int cmd_build(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_eval(int argc, char **argv);
 int cmd_sample(int argc, char **argv);
+int cmd_fem(int argc, char **argv);
+int cmd_freq(int argc, char **argv);    /* cmd_analysis.c */
+int cmd_norm(int argc, char **argv);    /* cmd_analysis.c */
+int cmd_margins(int argc, char **argv); /* cmd_analysis.c */
+int cmd_reduce(int argc, char **argv);  /* cmd_analysis.c */
+int cmd_mu(int argc, char **argv);      /* cmd_analysis.c */
 
 /* ---- models (cli_model.c) ----------------------------------------------------------- */
 
@@ -60,6 +66,33 @@ void cli_model_meta(const cli_model *m, titop_reduce_info *ri, titop_export_meta
 void cli_print_model(FILE *f, const cli_model *m, const titop_lft *before);
 /* The flexible modes of the nominal model (the first max, all if 0). */
 int cli_print_modes(FILE *f, const char *verb, const titop_lft *l, size_t max);
+
+/* ---- output files of the command (cli_file.c) -------------------------------------- */
+
+/* A file written under a temporary name next to its destination and renamed over it on
+ * commit (DESIGN section 3; the rules of docs/io.md section 4 [io-atomic]): on any failure
+ * the temporary file is removed, nothing is left behind and an existing file is untouched. */
+typedef struct cli_afile {
+  char *final;   /* the destination (a symbolic link: its target) */
+  char *tmp;     /* the temporary file, NULL once committed or aborted */
+  FILE *fp;      /* stream on tmp (stream mode), else NULL */
+  unsigned mode; /* permission bits given on commit: those of the file replaced, or 0666 & ~umask */
+} cli_afile;
+
+/* Create the temporary file of path. stream != 0: open it for writing (af->fp); 0: leave
+ * it empty for another program to write (af->tmp is its name). CLI_OK or CLI_BAD_INPUT
+ * (message on stderr naming path; af is then empty and needs no abort). */
+int cli_afile_open(const char *verb, const char *path, int stream, cli_afile *af);
+/* Flush, fsync and rename the temporary file over the destination. CLI_OK or CLI_BAD_INPUT
+ * (message printed, temporary removed). */
+int cli_afile_commit(const char *verb, cli_afile *af);
+/* Remove the temporary file; af may be empty (already committed, aborted or failed to open). */
+void cli_afile_abort(cli_afile *af);
+/* Draw the columns of csv against its first column (rad/s) into png with /usr/bin/python3
+ * and scripts/plot_sigma.py (python3-matplotlib); db: magnitudes in dB, else linear; xlog:
+ * logarithmic frequency axis. CLI_OK or CLI_BAD_INPUT (message printed). */
+int cli_plot(const char *verb, const char *csv, const char *png, const char *title, const char *ylabel, int xlog,
+             int db);
 
 /* Report a library failure: "titop <verb>: <message>" on stderr; returns CLI_BAD_INPUT. */
 int cli_fail(const char *verb, titop_status st);

@@ -33,6 +33,67 @@ static const cli_verb verbs[] = {
      "  Draw N parameter vectors (each parameter from its distribution; Philox streams keyed\n"
      "  by S and the sample index, so sample k is the same in any batch) and write the\n"
      "  evaluated models as 3-D arrays A B C D with the values (docs/io.md). Progress on stderr.\n"},
+    {"freq", cmd_freq, "singular values (or magnitude and phase) of the frequency response",
+     "usage: titop freq MODEL [--from IN] [--to OUT] --w WMIN:WMAX:N [--log] [--mag] [--phase]\n"
+     "                  [-o out.csv] [--png plot.png] [--reduce TOL | --no-reduce] [--clamped]\n"
+     "  MODEL: a spec (JSON, built as by `titop build`), a titop .mat export or any .mat with\n"
+     "  A B C D; an uncertain model is taken at its nominal parameter values.\n"
+     "  --from, --to   inputs, outputs: comma lists of names, globs (rw*.Tm) or 1-based indices\n"
+     "                 (default: all)\n"
+     "  --w WMIN:WMAX:N  N >= 2 frequencies in rad/s, linear (--log: logarithmic) spacing\n"
+     "  -o out.csv     columns w_rad_s,sigma1..sigmaR (R = min(inputs, outputs), descending);\n"
+     "                 --mag, --phase: instead mag:IN->OUT (factor), phase_deg:IN->OUT (degrees,\n"
+     "                 in (-180, 180]) per pair. Without -o the CSV goes to stdout.\n"
+     "  --png plot.png the magnitudes in dB against rad/s (/usr/bin/python3, matplotlib)\n"},
+    {"norm", cmd_norm, "H2, H-infinity or L-infinity norm of the nominal model",
+     "usage: titop norm MODEL --h2|--hinf|--linf [...] [--from IN] [--to OUT] [--reduce TOL | --no-reduce]\n"
+     "                  [--clamped]\n"
+     "  --h2    H2 norm (stable, D = 0); --hinf  H-infinity norm (stable) with the peak frequency;\n"
+     "  --linf  L-infinity norm (no pole on the imaginary axis) with the peak frequency.\n"
+     "  One line per norm: NAME VALUE [w_peak_rad_s W] (W = inf: the peak is the feedthrough D).\n"},
+    {"margins", cmd_margins, "gain, phase and delay margins; disk margins",
+     "usage: titop margins MODEL [--loop IN,OUT] [--disk [--skew S]] [--from IN --to OUT] [...]\n"
+     "  MODEL (its nominal value) is the loop transfer L, in negative feedback u = r - y.\n"
+     "  --loop IN,OUT  the SISO loop from input IN to output OUT (names or 1-based indices);\n"
+     "                 without it the model must have one input and one output. Prints every\n"
+     "                 phase and gain crossing and the gain, phase and delay margins.\n"
+     "  --disk         disk margins of the square L (the --loop pair, the --from/--to\n"
+     "                 selection, or the whole model): each loop alone and all loops at once;\n"
+     "                 --skew S (default 0: balanced disk, Seiler et al. 2020).\n"},
+    {"reduce", cmd_reduce, "a smaller state-space model (balanced, modal, minimal)",
+     "usage: titop reduce MODEL --order N | --tol T | --wmax W [--method bt|modal|minreal]\n"
+     "                  [--balfree] [--dc] [--from IN] [--to OUT] [-o small.mat] [...]\n"
+     "  The nominal model is reduced and written as plain A B C D (docs/io.md section 2).\n"
+     "  bt (default): balanced truncation of a stable model to N states, or of the Hankel\n"
+     "    singular values > T; prints them and the bound ||G - Gr||_inf <= 2 (tail sum);\n"
+     "    --balfree: balancing-free square-root variant (same transfer function).\n"
+     "  modal: the N slowest states (|lambda| ascending, complex pairs kept whole) or the modes\n"
+     "    with |lambda| <= W rad/s; --dc adds the discarded modes' static gain.\n"
+     "  minreal: a minimal realisation (T: relative rank tolerance, default nx^2 eps).\n"},
+    {"mu", cmd_mu, "mu bounds and the robust stability margin of an uncertain model",
+     "usage: titop mu MODEL --w WMIN:WMAX:N [--log] [-o mu.csv] [--png mu.png] [--reduce TOL | ...]\n"
+     "  Upper and lower bounds of mu over the parameter box (normalised, docs/modules/\n"
+     "  analysis_robust.md) at each frequency, their peaks, the robust stability margin\n"
+     "  (> 1: stable over the declared ranges) and the destabilising parameter values.\n"
+     "  -o mu.csv      columns w_rad_s,mu_upper,mu_lower (stdout without -o and --png)\n"},
+    {"fem", cmd_fem, "reduce an FE model by Craig-Bampton, or make it a flexible TITOP body",
+     "usage: titop fem cb --K FILE --M FILE [--boundary DOFS] [--port NAME=GROUPS ...] [--modes N]\n"
+     "                    [--method auto|dense|sparse] [--format FMT] -o cb.mat\n"
+     "       titop fem titop --K FILE --M FILE --parent GROUPS [--child NAME=GROUPS ...] [--modes N]\n"
+     "                    [--keep K] [--damping XI] [--method ...] [--format FMT] -o body.mat\n"
+     "                    [--spec body.json [--name NAME]]\n"
+     "  FILE: Matrix Market, Harwell-Boeing (RSA), NASTRAN OUTPUT4 (text or binary) or DMIG punch,\n"
+     "  from the extension or the content (--format mtx|hb|op4|dmig to force); FILE:NAME picks\n"
+     "  the matrix NAME of an OUTPUT4 or punch file.\n"
+     "  DOFS: comma list of 1-based DOFs i, ranges i-j, or GRID:123456 (matrices with labels).\n"
+     "  GROUPS: DOFS@x,y,z[;DOFS@x,y,z...]: DOFs of grids at (x, y, z) (m) tied rigidly to the\n"
+     "  port (RBE2); the port point is the first group's. Without labels DOF i is component\n"
+     "  (i - 1) mod 6 + 1 of its grid.\n"
+     "  cb: K_cb and M_cb (boundary coordinates first, then --modes N fixed-interface modes,\n"
+     "  default 20), omega (rad/s), dofmap [kind (0 DOF, 1 port, 2 mode), index, component].\n"
+     "  titop: clamped at the parent port P, children released: D_P, L_P, omega, Phi_<child>\n"
+     "  (row k = mode k at the port), points; --keep K the lowest K cantilever modes; --spec\n"
+     "  writes a \"flexible\" body (docs/spec.md) holding the same data with damping XI.\n"},
     {"validate", cmd_validate, "check a spacecraft spec without building it",
      "usage: titop validate SPEC\n"
      "  Read SPEC (JSON, docs/spec.md): syntax, schema, parameters, expressions, references,\n"

@@ -187,6 +187,56 @@ done:
   return st;
 }
 
+/* A MATLAB variable name: a letter, then letters, digits or underscores; at most 63 characters. */
+static int valid_name(const char *s) {
+  size_t n = strlen(s);
+  if (n == 0 || n > 63 || !((s[0] >= 'a' && s[0] <= 'z') || (s[0] >= 'A' && s[0] <= 'Z'))) return 0;
+  for (size_t i = 1; i < n; i++)
+    if (!((s[i] >= 'a' && s[i] <= 'z') || (s[i] >= 'A' && s[i] <= 'Z') || (s[i] >= '0' && s[i] <= '9') || s[i] == '_'))
+      return 0;
+  return 1;
+}
+
+titop_status titop_io_write_mat_arrays(const char *path, size_t n, const titop_io_array *vars, const char *content) {
+  const char *fn = __func__;
+  TITOP_ENTER();
+  if (!path) TITOP_FAIL(TITOP_E_NULL, "path is NULL");
+  if (!vars && n) TITOP_FAIL(TITOP_E_NULL, "vars is NULL");
+  if (!path[0]) TITOP_FAIL(TITOP_E_ARG, "path is empty");
+  for (size_t k = 0; k < n; k++) {
+    const titop_io_array *v = &vars[k];
+    if (!v->name) TITOP_FAIL(TITOP_E_NULL, "vars[%zu].name is NULL", k);
+    if (!valid_name(v->name) || strcmp(v->name, "meta") == 0)
+      TITOP_FAIL(TITOP_E_ARG, "vars[%zu].name '%s' is not a MATLAB variable name (or is the reserved 'meta')", k, v->name);
+    for (size_t j = 0; j < k; j++)
+      if (strcmp(vars[j].name, v->name) == 0) TITOP_FAIL(TITOP_E_ARG, "vars[%zu].name '%s' repeats vars[%zu]", k, v->name, j);
+    if (v->text) continue;
+    if (v->rows && v->cols && !v->data) TITOP_FAIL(TITOP_E_NULL, "%s: data is NULL for %zu x %zu", v->name, v->rows, v->cols);
+    for (size_t i = 0; i < v->rows * v->cols; i++)
+      if (!isfinite(v->data[i]))
+        TITOP_FAIL(TITOP_E_NONFINITE, "%s(%zu, %zu) = %g", v->name, i % v->rows + 1, i / v->rows + 1, v->data[i]);
+  }
+  titop_status st = TITOP_OK;
+  titop__afile af;
+  titop__matw w = {NULL, path};
+  titop__afile_init(&af);
+  TITOP_IO_TRY(titop__afile_open(fn, path, &af));
+  TITOP_IO_TRY(titop__matw_open(fn, &w, af.tmp, path));
+  for (size_t k = 0; k < n; k++) {
+    const titop_io_array *v = &vars[k];
+    if (v->text)
+      TITOP_IO_PUT(&w, titop__mv_string(fn, v->name, v->text, v->name, &v_));
+    else
+      TITOP_IO_PUT(&w, titop__mv_matrix(fn, v->name, v->rows, v->cols, v->data, v->rows ? v->rows : 1, &v_));
+  }
+  TITOP_IO_PUT(&w, titop__mv_meta(fn, content ? content : "arrays", 0, 0, NULL, &v_));
+  TITOP_IO_TRY(finish_file(fn, &w, &af, path));
+done:
+  if (w.mat) Mat_Close(w.mat);
+  titop__afile_abort(&af);
+  return st;
+}
+
 titop_status titop_io_write_samples(const char *path, const titop_lft *a, size_t n, uint64_t seed) {
   return titop_io_write_samples_cb(path, a, n, seed, NULL, NULL);
 }
