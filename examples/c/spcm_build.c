@@ -4,9 +4,10 @@
  * bus, two solar-array wings on SADMs sharing the array angle sigma_SA = tan(theta/4), HGA boom
  * with mechanism and dish, payload bench on a hexapod isolator with the telescope structure on
  * it, four reaction wheels in a pyramid on their own isolators, a sloshing tank, 12 thrusters,
- * a star tracker, two gyros, a fine guidance sensor and four tachometers. This program builds
- * it with the library's functions only (titop_param_*, titop_body_new_*, titop_beam_modal,
- * titop_tree_*, titop_channels_*, titop_lft_*) in the order docs/spec.md section 7 describes,
+ * a star tracker, two gyros, a fine guidance sensor, four tachometers and the telescope's line
+ * of sight with its fast steering mirror. This program builds it with the library's functions
+ * only (titop_param_*, titop_body_new_*, titop_beam_modal, titop_tree_*, titop_channels_*,
+ * titop_optics_*, titop_lft_*) in the order docs/spec.md section 7 describes,
  * with the numbers the spec computes (the same expressions, evaluated the same way), and
  * writes the model with titop_io_write_mat.
  * Check. The same spacecraft read from data/spcm.json by titop_spec_build must give the same
@@ -245,8 +246,8 @@ static titop_body *make_hga(void) {
 }
 
 static titop_body *make_iso(void) {
-  static const char *const names[2] = {"tel", "FGS"};
-  static const double pts[6] = {0, 0, 0.5, 0, 0, 0.5};
+  static const char *const names[3] = {"tel", "FGS", "LOS"}; /* LOS: the telescope frame's port */
+  static const double pts[9] = {0, 0, 0.5, 0, 0, 0.5, 0, 0, 0.75};
   const double rb = 0.70, rt = 0.55, h = 0.30;
   const double ab[6] = {15 * DEG, 105 * DEG, 135 * DEG, 225 * DEG, 255 * DEG, 345 * DEG};
   const double at[6] = {45 * DEG, 75 * DEG, 165 * DEG, 195 * DEG, 285 * DEG, 315 * DEG};
@@ -277,7 +278,7 @@ static titop_body *make_iso(void) {
     s.inertia[q] = titop_qty_par(&par[P_JBX + q]);
     s.inertia[3 + q] = titop_qty_num(0.0);
   }
-  s.ports.n = 2;
+  s.ports.n = 3;
   s.ports.names = names;
   s.ports.points = pts;
   titop_body *b = NULL;
@@ -417,12 +418,19 @@ typedef struct {
 } sensor;
 
 static int visible(const char *name) {
-  static const char *const created[16] = {"bus.STR.", "bus.GYRc.", "bus.GYRf.", "iso.FGS.", "bus.THR1.", "bus.THR2.",
+  static const char *const created[17] = {"bus.STR.", "bus.GYRc.", "bus.GYRf.", "iso.FGS.", "bus.THR1.", "bus.THR2.",
                                           "bus.THR3.", "bus.THR4.", "bus.THR5.", "bus.THR6.", "bus.THR7.", "bus.THR8.",
-                                          "bus.THR9.", "bus.THR10.", "bus.THR11.", "bus.THR12."};
-  for (int k = 0; k < 16; k++)
+                                          "bus.THR9.", "bus.THR10.", "bus.THR11.", "bus.THR12.", "iso.LOS."};
+  for (int k = 0; k < 17; k++)
     if (strncmp(name, created[k], strlen(created[k])) == 0) return 0;
   return 1;
+}
+
+/* Append x to the list v of n names unless it is there. */
+static void add_unique(char **v, size_t *n, char *x) {
+  for (size_t j = 0; j < *n; j++)
+    if (strcmp(v[j], x) == 0) return;
+  v[(*n)++] = x;
 }
 
 /* names matched by the patterns, in pattern order, without repetition */
@@ -508,13 +516,31 @@ static titop_lft *build(void) {
   axis_angle(0, 1, 0, -30 * DEG, sen[0].rot);
   for (int k = 1; k < 8; k++) memcpy(sen[k].rot, EYE, sizeof EYE);
   /* the channels to keep: the spec's "inputs" and "outputs" patterns */
-  static const char *const ipat[6] = {"bus.P.*", "THR*", "rw?.Tm", "sa?.joint.T", "sa?.joint.Td", "rw?.imb.*"};
-  static const char *const opat[9] = {"bus.P.*", "STR.*", "GYRc.*", "GYRf.*", "FGS.*", "TACH?.*", "sa?.joint.ddq",
-                                      "tel.m1.*", "tel.m2.*"};
+  static const char *const ipat[7] = {"bus.P.*", "THR*", "rw?.Tm", "sa?.joint.T", "sa?.joint.Td", "rw?.imb.*",
+                                      "LOS.fsm_*"};
+  static const char *const opat[10] = {"bus.P.*", "STR.*", "GYRc.*", "GYRf.*", "FGS.*", "TACH?.*", "sa?.joint.ddq",
+                                       "tel.m1.*", "tel.m2.*", "LOS.*"};
+  /* the telescope (docs/optics.md): the SPCM prescription, T = the bench frame with its origin
+   * at the M1 vertex (0.75 m above the isolator's P); M1 and M2 on the telescope structure's
+   * ports (tel frame -> T: the tel orientation), the FSM and the detector on the bench */
+  titop_optics_spec os;
+  TRY(titop_optics_spec_defaults(&os));
+  os.sep = 2.4530355;
+  TRY(titop_optics_rc_conics(os.r1, os.r2, os.sep, &os.k1, &os.k2));
+  titop_optics *optics = NULL;
+  TRY(titop_optics_new(&os, &optics));
+  const double p_m1[3] = {0, 0, 0.5 + 0.25 - 0.75}, p_m2[3] = {0, 0, 0.5 + 2.7 - 0.75}, p_frame[3] = {0, 0, 0};
+  titop_optics_mount mounts[TITOP_OPTICS_NELEM] = {{"tel.m1", p_m1, r_tel}, {"tel.m2", p_m2, r_tel}, {NULL, NULL, NULL},
+                                                   {NULL, NULL, NULL},     {"iso.LOS", p_frame, EYE}};
+  double los_gain[60];
+  char los_src[30][TITOP_CHANNEL_NAME_MAX];
+  size_t los_ports = 0;
+  TRY(titop_optics_los_gain(optics, mounts, los_gain, los_src, &los_ports));
+  char *los_out[2] = {"LOS.thx", "LOS.thy"}, *los_in[2] = {"LOS.fsm_tip", "LOS.fsm_tilt"};
   size_t nu, ny;
   titop_lft_dims(l0, NULL, NULL, &nu, &ny);
-  char **cin = calloc(nu, sizeof *cin), **cout = calloc(ny + 24, sizeof *cout), **in = calloc(nu, sizeof *in);
-  char **out = calloc(ny + 24, sizeof *out), **raw = calloc(ny + 24, sizeof *raw);
+  char **cin = calloc(nu + 2, sizeof *cin), **cout = calloc(ny + 26, sizeof *cout), **in = calloc(nu + 2, sizeof *in);
+  char **out = calloc(ny + 26, sizeof *out), **raw = calloc(ny + 56, sizeof *raw), **in0 = calloc(nu, sizeof *in0);
   char sname[8][3][TITOP_CHANNEL_NAME_MAX], ssrc[8][3][TITOP_CHANNEL_NAME_MAX];
   size_t nsn[8], nss[8], nci = 0, nco = 0;
   for (size_t i = 0; i < nu; i++)
@@ -526,7 +552,13 @@ static titop_lft *build(void) {
     TRY(titop_channels_sensor_names(sen[k].kind, sen[k].name, sen[k].source, sname[k], &nsn[k], ssrc[k], &nss[k]));
     for (size_t j = 0; j < nsn[k]; j++) cout[nco++] = sname[k][j];
   }
-  size_t ni = match(ipat, 6, cin, nci, in), no = match(opat, 9, cout, nco, out), nraw = 0;
+  for (int j = 0; j < 2; j++) {
+    cout[nco++] = los_out[j];
+    cin[nci++] = los_in[j];
+  }
+  size_t ni = match(ipat, 7, cin, nci, in), no = match(opat, 10, cout, nco, out), nraw = 0, ni0 = 0;
+  for (size_t i = 0; i < ni; i++) /* the FSM inputs exist once the LOS channel is added */
+    if (strncmp(in[i], "LOS.", 4) != 0) in0[ni0++] = in[i];
   int used[8] = {0};
   for (size_t i = 0; i < no; i++) {
     int body = 0;
@@ -537,9 +569,10 @@ static titop_lft *build(void) {
   }
   for (int k = 0; k < 8; k++)
     for (size_t j = 0; used[k] && j < nss[k]; j++) raw[nraw++] = ssrc[k][j];
+  for (size_t j = 0; j < 6 * los_ports; j++) add_unique(raw, &nraw, los_src[j]); /* the LOS's port motions */
   /* select, reduce, sensors, final order, structural pass (docs/spec.md section 7) */
   titop_lft *l = NULL, *red = NULL;
-  TRY(titop_lft_select_names(l0, nraw, (const char *const *)raw, ni, (const char *const *)in, &l));
+  TRY(titop_lft_select_names(l0, nraw, (const char *const *)raw, ni0, (const char *const *)in0, &l));
   TRY(titop_lft_reduce(l, 0.0, &red, NULL));
   titop_lft_free(l);
   l = red;
@@ -549,6 +582,10 @@ static titop_lft *build(void) {
     titop_lft_free(l);
     l = r;
   }
+  TRY(titop_optics_los_channel(l, optics, mounts, "LOS", &r));
+  titop_lft_free(l);
+  l = r;
+  titop_optics_free(optics);
   TRY(titop_lft_select_names(l, no, (const char *const *)out, ni, (const char *const *)in, &r));
   titop_lft_free(l);
   TRY(titop_lft_sminreal(r, &l, NULL));
@@ -558,6 +595,7 @@ static titop_lft *build(void) {
   free(in);
   free(out);
   free(raw);
+  free(in0);
   titop_lft_free(l0);
   titop_tree_free(t);
   for (int i = 0; i < 15; i++) titop_body_free(b[i]);

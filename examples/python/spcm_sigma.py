@@ -67,7 +67,10 @@ def main():
     # check: the rigid-body asymptote of torque -> attitude against the composite inertia
     rigid = model.select([o for o in outs if o.startswith("bus.P.a")], [i for i in ins if i.startswith("bus.P.")])
     a, b, c, d = rigid.nominal()
-    g0 = np.real(c @ np.linalg.solve(1j * 1e-6 * np.eye(a.shape[0]) - a, b) + d)   # static gain, 1e-6 rad/s
+    # quasi-static gain at 1e-3 rad/s: the flexible modes (the first at 7.1 rad/s) contribute
+    # (w / w1)^2 = 2e-8 there, while a lower w would amplify the round-off couplings of the
+    # reduced realisation's rigid-body integrators by 1 / w^2 (1e12 at 1e-6 rad/s)
+    g0 = np.real(c @ np.linalg.solve(1j * 1e-3 * np.eye(a.shape[0]) - a, b) + d)
     dp = np.linalg.inv(g0)                                                           # rigid mass at the bus point
     m, mr = dp[0, 0], dp[3:, :3]
     j_cm = dp[3:, 3:] - mr @ mr.T / m                                                # inertia about the CoM

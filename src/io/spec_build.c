@@ -45,8 +45,10 @@ static titop_status sensor_names(const titop_spec *s, const spec_mount *m, char 
   return titop_channels_sensor_names(m->kind, m->name, pre, outs, nout, srcs, nsrc);
 }
 
-/* Channels a spec user sees: not those of ports created for sensors and thrusters. */
+/* Channels a spec user sees: not those of ports created for sensors, thrusters and optical
+ * elements. */
 static int hidden(const titop_spec *s, const char *name) {
+  if (spec__optics_hidden(s, name)) return 1;
   for (size_t k = 0; k < s->nmount; k++) {
     const spec_mount *m = &s->mounts[k];
     if (!m->created) continue;
@@ -151,7 +153,7 @@ done:
  * reduction (the selected ones and the sources of the selected sensors), and which sensors
  * are used. */
 static titop_status plan(const titop_spec *s, const titop_lft *l0, names *in, names *out, names *raw,
-                         unsigned char *used) {
+                         unsigned char *used, unsigned char *used_opt) {
   names cin = {0, 0, NULL}, cout = {0, 0, NULL};
   size_t nu, ny;
   titop_lft_dims(l0, NULL, NULL, &nu, &ny);
@@ -172,6 +174,18 @@ static titop_status plan(const titop_spec *s, const titop_lft *l0, names *in, na
         st = names_add(&cout, nm[j]);
     }
   }
+  for (size_t k = 0; k < s->noptics && st >= 0; k++) { /* the LOS outputs and FSM inputs */
+    char o2[2][TITOP_CHANNEL_NAME_MAX], i2[2][TITOP_CHANNEL_NAME_MAX], src[30][TITOP_CHANNEL_NAME_MAX];
+    size_t ns;
+    spec__optics_names(s, k, o2, i2, src, &ns);
+    for (int j = 0; j < 2 && st >= 0; j++) {
+      if (names_find(&cout, o2[j]) >= 0 || names_find(&cin, i2[j]) >= 0)
+        st = TITOP_RAISE(TITOP_E_DUPLICATE, "telescope channel '%s' is also the name of another channel",
+                         names_find(&cout, o2[j]) >= 0 ? o2[j] : i2[j]);
+      if (st >= 0) st = names_add(&cout, o2[j]);
+      if (st >= 0) st = names_add(&cin, i2[j]);
+    }
+  }
   if (st >= 0) st = select_patterns(s, &cin, "inputs", "input", in);
   if (st >= 0) st = select_patterns(s, &cout, "outputs", "output", out);
   for (size_t i = 0; i < out->n && st >= 0; i++) {
@@ -181,6 +195,12 @@ static titop_status plan(const titop_spec *s, const titop_lft *l0, names *in, na
       st = names_add(raw, out->v[i]);
       continue;
     }
+    int los = 0;
+    for (size_t k = 0; k < s->noptics; k++) {
+      size_t n = strlen(s->optics[k].name);
+      los = los || (strncmp(out->v[i], s->optics[k].name, n) == 0 && out->v[i][n] == '.');
+    }
+    if (los) continue;
     for (size_t k = 0; k < s->nmount && st >= 0; k++) { /* a sensor output: keep the sensor's sources */
       char nm[3][TITOP_CHANNEL_NAME_MAX];
       size_t n = 0;
@@ -195,6 +215,14 @@ static titop_status plan(const titop_spec *s, const titop_lft *l0, names *in, na
     size_t n = 0, ns = 0;
     st = sensor_names(s, &s->mounts[k], nm, &n, src, &ns);
     for (size_t j = 0; j < ns && st >= 0; j++) st = names_add(raw, src[j]);
+  }
+  for (size_t k = 0; k < s->noptics && st >= 0; k++) { /* a telescope used: keep its sources */
+    char o2[2][TITOP_CHANNEL_NAME_MAX], i2[2][TITOP_CHANNEL_NAME_MAX], src[30][TITOP_CHANNEL_NAME_MAX];
+    size_t ns;
+    spec__optics_names(s, k, o2, i2, src, &ns);
+    for (int j = 0; j < 2; j++)
+      if (names_find(out, o2[j]) >= 0 || names_find(in, i2[j]) >= 0) used_opt[k] = 1;
+    for (size_t j = 0; j < ns && st >= 0 && used_opt[k]; j++) st = names_add(raw, src[j]);
   }
   names_free(&cin);
   names_free(&cout);
@@ -212,20 +240,26 @@ titop_status titop_spec_build(const titop_spec *s, const titop_spec_build_opts *
   const titop_spec_build_opts *o = opts ? opts : &def;
   titop_lft *l0 = NULL, *l = NULL, *r = NULL;
   names in = {0, 0, NULL}, outs = {0, 0, NULL}, raw = {0, 0, NULL};
-  unsigned char *used = NULL;
+  unsigned char *used = NULL, *used_opt = NULL;
+  names in0 = {0, 0, NULL};
   titop_reduce_info ri;
   memset(&ri, 0, sizeof ri);
   size_t nx0 = 0, nw0 = 0, nxl = 0, nxs = 0;
   titop_status st = TITOP_OK;
-  TITOP_TRY(titop__calloc(s->nmount, 1, &used));
+  TITOP_TRY(titop__calloc(s->nmount + 1, 1, &used));
+  TITOP_TRY(titop__calloc(s->noptics + 1, 1, &used_opt));
   TITOP_TRY(assemble(s, o, &l0));
-  TITOP_TRY(plan(s, l0, &in, &outs, &raw, used));
+  TITOP_TRY(plan(s, l0, &in, &outs, &raw, used, used_opt));
+  for (size_t i = 0; i < in.n; i++) { /* the inputs the assembled model has (not the FSM's yet) */
+    size_t at;
+    if (titop_lft_find_channel(l0, TITOP_CHAN_INPUT, in.v[i], &at) >= 0) TITOP_TRY(names_add(&in0, in.v[i]));
+  }
   /* 1. the body channels asked for, and the sensors' sources; 2. the exact reduction, before
    * the sensor filters: their integrators then stay structurally decoupled from every other
    * output (a reduction mixing them in would leave round-off couplings that 1/s^2 amplifies
    * at low frequency); 3. the filters; 4. the final order; 5. the exact structural pass
    * removes what only unselected sensor axes needed. */
-  TITOP_TRY(titop_lft_select_names(l0, raw.n, (const char *const *)raw.v, in.n, (const char *const *)in.v, &l));
+  TITOP_TRY(titop_lft_select_names(l0, raw.n, (const char *const *)raw.v, in0.n, (const char *const *)in0.v, &l));
   titop_lft_dims(l0, &nx0, &nw0, NULL, NULL);
   titop_lft_dims(l, &nxl, NULL, NULL, NULL);
   if (o->reduce) {
@@ -241,6 +275,8 @@ titop_status titop_spec_build(const titop_spec *s, const titop_spec_build_opts *
       mount_prefix(s, &s->mounts[k], pre, sizeof pre);
       TITOP_TRY(replace(&l, titop_channels_sensor(l, s->mounts[k].kind, pre, s->mounts[k].rot, s->mounts[k].name, &r), &r));
     }
+    for (size_t k = 0; k < s->noptics; k++)
+      if (used_opt[k]) TITOP_TRY(replace(&l, spec__optics_apply(s, k, l, &r), &r));
     titop_lft_dims(l, &after, NULL, NULL, NULL);
     nxs = after - before;
   }
@@ -269,6 +305,8 @@ done:
   names_free(&in);
   names_free(&outs);
   names_free(&raw);
+  names_free(&in0);
   free(used);
+  free(used_opt);
   return st;
 }

@@ -19,6 +19,7 @@
 #include "titop/channels.h"
 #include "titop/elements.h"
 #include "titop/fem.h"
+#include "titop/optics.h"
 #include "titop/spec.h"
 
 /* ---- JSON paths --------------------------------------------------------------------- */
@@ -56,6 +57,19 @@ typedef struct spec_mount {
   double rot[9];         /* sensor frame -> body frame (column-major) */
   double dir[3];         /* thruster direction, body frame, unit */
 } spec_mount;
+
+/* A telescope's line of sight (spec "optics", spec_optics.c): the prescription and, per
+ * element (titop_optics_elem order), the body and port it moves with (port NULL: it rides on
+ * the frame mount), the port point in the telescope frame T and the rotation port -> T. */
+typedef struct spec_optics {
+  char *name;
+  titop_optics *optics;
+  size_t body[TITOP_OPTICS_NELEM];
+  char *port[TITOP_OPTICS_NELEM];
+  char *channel[TITOP_OPTICS_NELEM]; /* "<body>.<port>" */
+  int created[TITOP_OPTICS_NELEM];   /* 1: the port was created for the element (hidden) */
+  double point[3 * TITOP_OPTICS_NELEM], rot[9 * TITOP_OPTICS_NELEM];
+} spec_optics;
 
 /* Storage owned by a body's description: the LFTs of its expression quantities and the
  * arrays its element spec points into. */
@@ -124,6 +138,8 @@ struct titop_spec {
   size_t root_body;
   size_t nmount;
   spec_mount *mounts;
+  size_t noptics;
+  spec_optics *optics;
 };
 
 /* ---- body descriptions (spec_qty.c, spec_bodies.c, spec_modal.c) ---------------------- */
@@ -270,6 +286,25 @@ long spec__find_param(const titop_spec *s, const char *name);
  * column-major, caller frees *out. want_rows / want_cols 0 mean any. */
 titop_status spec__matrix(const titop_spec *s, const cJSON *node, size_t want_rows, size_t want_cols, spec_path *p,
                           double **out, size_t *rows, size_t *cols);
+
+/* ---- mounts (spec_read.c) and telescopes (spec_optics.c) --------------------------------- */
+
+/* The port a mount object o uses: "body" and exactly one of "port" (declared, carrying no
+ * body) and "position" (a port named `create` is made there; rigidly moving bodies only);
+ * with `at` (field at_key of o), "port" is optional and the port is otherwise created at `at`.
+ * who: "a sensor or thruster", ... for messages. *port_name is malloc'ed. */
+titop_status spec__mount_port(titop_spec *s, const cJSON *o, const char *create, const char *who, const double *at,
+                              const char *at_key, spec_path *p, size_t *body, char **port_name, int *created);
+/* Read "optics": the telescopes, their mounts (creating ports) and their geometry. */
+titop_status spec__read_optics(titop_spec *s, spec_path *p);
+void spec__optics_free(titop_spec *s);
+/* 1 if channel `name` belongs to a port created for an optical element. */
+int spec__optics_hidden(const titop_spec *s, const char *name);
+/* The LOS outputs (2), FSM inputs (2) and source channels (6 per port, *nsrc) of telescope k. */
+void spec__optics_names(const titop_spec *s, size_t k, char out[2][TITOP_CHANNEL_NAME_MAX],
+                        char in[2][TITOP_CHANNEL_NAME_MAX], char src[30][TITOP_CHANNEL_NAME_MAX], size_t *nsrc);
+/* Append telescope k's LOS channel to l (titop_optics_los_channel). */
+titop_status spec__optics_apply(const titop_spec *s, size_t k, const titop_lft *l, titop_lft **out);
 
 /* Path of a data file named in the spec: relative to the spec's directory. */
 void spec__data_path(const titop_spec *s, const char *name, char *buf, size_t cap);

@@ -48,6 +48,7 @@ void titop_spec_free(titop_spec *s) {
     free(s->mounts[i].port);
   }
   free(s->mounts);
+  spec__optics_free(s);
   cJSON_Delete(s->root);
   free(s->text);
   free(s->origin);
@@ -550,48 +551,65 @@ static titop_status read_mount(titop_spec *s, const cJSON *o, int thruster, spec
     m->body = iw < 0 ? 0 : (size_t)iw;
     return st;
   }
-  if (!body) return spec__fail(s, p, TITOP_E_SPEC, "missing required field 'body'");
+  st = spec__mount_port(s, o, m->name, "a sensor or thruster", NULL, NULL, p, &m->body, &m->port, &m->created);
+  for (size_t k = 0; k + 1 < s->nmount && st >= 0 && !m->created; k++)
+    if (s->mounts[k].body == m->body && strcmp(s->mounts[k].port, m->port) == 0) {
+      size_t l = spec__path_key(p, "port");
+      st = spec__fail(s, p, TITOP_E_SPEC, "port '%s' is used by '%s' already", m->port, s->mounts[k].name);
+      spec__path_pop(p, l);
+    }
+  return st;
+}
+
+titop_status spec__mount_port(titop_spec *s, const cJSON *o, const char *create, const char *who, const double *at,
+                              const char *at_key, spec_path *p, size_t *body, char **port_name, int *created) {
+  const cJSON *body_f = cJSON_GetObjectItemCaseSensitive(o, "body");
+  const cJSON *port = cJSON_GetObjectItemCaseSensitive(o, "port");
+  const cJSON *pos = cJSON_GetObjectItemCaseSensitive(o, "position");
+  titop_status st = TITOP_OK;
+  *created = 0;
+  if (!body_f) return spec__fail(s, p, TITOP_E_SPEC, "missing required field 'body'");
   size_t l = spec__path_key(p, "body");
-  long ib = find_body(s, body->valuestring);
-  if (ib < 0) st = spec__fail(s, p, TITOP_E_UNKNOWN_NAME, "unknown body '%s'", body->valuestring);
+  long ib = find_body(s, body_f->valuestring);
+  if (ib < 0) st = spec__fail(s, p, TITOP_E_UNKNOWN_NAME, "unknown body '%s'", body_f->valuestring);
   spec__path_pop(p, l);
   if (st < 0) return st;
-  m->body = (size_t)ib;
+  *body = (size_t)ib;
   spec_body *b = &s->bodies[ib];
-  if (!!port == !!pos) return spec__fail(s, p, TITOP_E_SPEC, "give exactly one of port and position");
+  if (!at && !!port == !!pos) return spec__fail(s, p, TITOP_E_SPEC, "give exactly one of port and position");
   if (port) {
     l = spec__path_key(p, "port");
     if (find_port(b, port->valuestring) < 0)
       st = spec__fail(s, p, TITOP_E_UNKNOWN_NAME, "body '%s' has no port '%s'", b->name, port->valuestring);
     for (size_t j = 0; j < s->nbody && st >= 0; j++)
       if (s->bodies[j].parent == (size_t)ib && strcmp(s->bodies[j].port, port->valuestring) == 0)
-        st = spec__fail(s, p, TITOP_E_SPEC, "port '%s' carries body '%s'; a sensor or thruster needs a free port",
-                        port->valuestring, s->bodies[j].name);
-    for (size_t k = 0; k + 1 < s->nmount && st >= 0; k++)
-      if (s->mounts[k].body == (size_t)ib && strcmp(s->mounts[k].port, port->valuestring) == 0)
-        st = spec__fail(s, p, TITOP_E_SPEC, "port '%s' is used by '%s' already", port->valuestring, s->mounts[k].name);
+        st = spec__fail(s, p, TITOP_E_SPEC, "port '%s' carries body '%s'; %s needs a free port", port->valuestring,
+                        s->bodies[j].name, who);
     spec__path_pop(p, l);
-    if (st >= 0 && titop__strdup(port->valuestring, &m->port) < 0) st = spec__fail(s, p, TITOP_E_NOMEM, "out of memory");
+    if (st >= 0 && titop__strdup(port->valuestring, port_name) < 0) st = spec__fail(s, p, TITOP_E_NOMEM, "out of memory");
     return st;
   }
   if (!rigid_like(b->node)) {
-    l = spec__path_key(p, "position");
+    l = spec__path_key(p, at ? at_key : "position");
     st = spec__fail(s, p, TITOP_E_SPEC,
                     "body '%s' is flexible: mount on one of its ports (with its mode shapes), not at a position", b->name);
     spec__path_pop(p, l);
     return st;
   }
   double pt[3];
-  if ((st = spec__vec_field(s, o, "position", 3, NULL, p, pt)) < 0) return st;
-  if (find_port(b, m->name) >= 0) {
+  if (at)
+    memcpy(pt, at, sizeof pt);
+  else if ((st = spec__vec_field(s, o, "position", 3, NULL, p, pt)) < 0)
+    return st;
+  if (find_port(b, create) >= 0) {
     l = spec__path_key(p, "name");
-    st = spec__fail(s, p, TITOP_E_DUPLICATE, "body '%s' already has a port '%s'", b->name, m->name);
+    st = spec__fail(s, p, TITOP_E_DUPLICATE, "body '%s' already has a port '%s'", b->name, create);
     spec__path_pop(p, l);
     return st;
   }
-  if ((st = add_port(s, b, m->name, pt, p)) < 0) return st;
-  m->created = 1;
-  return titop__strdup(m->name, &m->port) < 0 ? spec__fail(s, p, TITOP_E_NOMEM, "out of memory") : TITOP_OK;
+  if ((st = add_port(s, b, create, pt, p)) < 0) return st;
+  *created = 1;
+  return titop__strdup(create, port_name) < 0 ? spec__fail(s, p, TITOP_E_NOMEM, "out of memory") : TITOP_OK;
 }
 
 static titop_status read_mounts(titop_spec *s, spec_path *p) {
@@ -636,6 +654,7 @@ static titop_status read_spec(titop_spec *s) {
   if ((st = walk_exprs(s, s->root, &spec__schema_root, &p)) < 0) return st;
   if ((st = read_bodies(s, &p)) < 0) return st;
   if ((st = read_mounts(s, &p)) < 0) return st;
+  if ((st = spec__read_optics(s, &p)) < 0) return st;
   titop_status warn = TITOP_OK;
   size_t l0 = spec__path_key(&p, "bodies");
   for (size_t i = 0; i < s->nbody && st >= 0; i++) {

@@ -388,6 +388,45 @@ static const spec_field F_THRUSTER[] = {
 static const spec_type T_THRUSTER = OBJECT(F_THRUSTER, "a thruster (an input channel)");
 static const spec_type T_THRUSTERS = ARRAY(&T_THRUSTER, "thrusters");
 
+/* ---- telescopes (line of sight) ---------------------------------------------------------- */
+
+static const spec_field F_PRESCRIPTION[] = {
+    {"r1", &T_NUMBER, REQ, "vertex radius of curvature of the concave primary M1, m"},
+    {"r2", &T_NUMBER, REQ, "vertex radius of curvature of the convex secondary M2, m"},
+    {"separation", &T_NUMBER, REQ, "M1-M2 vertex separation, m"},
+    {"back_focal_distance", &T_NUMBER, REQ, "focus behind the M1 vertex, m"},
+    {"fsm_distance", &T_NUMBER, 0, "fast steering mirror behind the M1 vertex, m (default half the back focal distance)"},
+    {"fold", &T_VEC3, 0, "unit vector of T: FSM centre to detector centre (default [1, 0, 0])"},
+    {"k1", &T_NUMBER, 0, "conic constant of M1 (default: the Ritchey-Chretien value)"},
+    {"k2", &T_NUMBER, 0, "conic constant of M2 (default: the Ritchey-Chretien value)"},
+    END_FIELDS};
+static const spec_type T_PRESCRIPTION = OBJECT(F_PRESCRIPTION, "Ritchey-Chretien prescription (docs/optics.md)");
+static const spec_field F_OPT_FRAME[] = {
+    {"body", &T_NAME, REQ, "the body carrying the telescope frame T (the optical bench)"},
+    {"origin", &T_VEC3, REQ, "T's origin, the M1 vertex, in the body frame, m"},
+    {"orientation", &T_ROTATION, 0, "T in the body frame (+z of T: the nominal line of sight)"},
+    {"port", &T_NAME, 0, "a free port of the body whose motion is the frame's (default: one created at origin)"},
+    END_FIELDS};
+static const spec_type T_OPT_FRAME = OBJECT(F_OPT_FRAME, "where the telescope frame T is");
+static const spec_field F_OPT_MOUNT[] = {
+    {"body", &T_NAME, REQ, "the body the element moves with"},
+    {"port", &T_NAME, 0, "a free port of that body (or position)"},
+    {"position", &T_VEC3, 0, "the element's point in the body frame, m (a port is created)"},
+    END_FIELDS};
+static const spec_type T_OPT_MOUNT = OBJECT(F_OPT_MOUNT, "where an optical element is mounted (absent: on the frame)");
+static const spec_field F_OPTICS[] = {
+    {"name", &T_NAME, REQ, "the LOS channels: <name>.thx, <name>.thy (outputs), <name>.fsm_tip, <name>.fsm_tilt (inputs)"},
+    {"telescope", &T_PRESCRIPTION, REQ, "the optical prescription"},
+    {"frame", &T_OPT_FRAME, REQ, "the telescope frame T"},
+    {"m1", &T_OPT_MOUNT, 0, "primary mirror mount"},
+    {"m2", &T_OPT_MOUNT, 0, "secondary mirror mount"},
+    {"fsm", &T_OPT_MOUNT, 0, "fast steering mirror mount"},
+    {"detector", &T_OPT_MOUNT, 0, "detector mount"},
+    {"description", &T_STRING, 0, "free text"},
+    END_FIELDS};
+static const spec_type T_OPTIC = OBJECT(F_OPTICS, "a telescope: its line of sight as two output channels");
+static const spec_type T_OPTICS = ARRAY(&T_OPTIC, "telescopes");
+
 /* ---- simulator settings ------------------------------------------------------------------ */
 
 static const spec_field F_ORBIT[] = {
@@ -444,6 +483,7 @@ static const spec_field F_ROOT[] = {
     {"bodies", &T_BODIES, REQ, "the bodies"},
     {"sensors", &T_SENSORS, 0, "sensors"},
     {"thrusters", &T_THRUSTERS, 0, "thrusters"},
+    {"optics", &T_OPTICS, 0, "telescopes whose line of sight is an output (docs/optics.md)"},
     {"inputs", &T_STRINGS, 0, "input channels to keep (glob patterns, in order; default all)"},
     {"outputs", &T_STRINGS, 0, "output channels to keep (glob patterns, in order; default all)"},
     {"simulation", &T_SIM, 0, "simulator settings"},
