@@ -246,8 +246,8 @@ static titop_body *make_hga(void) {
 }
 
 static titop_body *make_iso(void) {
-  static const char *const names[3] = {"tel", "FGS", "LOS"}; /* LOS: the telescope frame's port */
-  static const double pts[9] = {0, 0, 0.5, 0, 0, 0.5, 0, 0, 0.75};
+  static const char *const names[2] = {"tel", "LOS"}; /* LOS: the telescope frame's port */
+  static const double pts[6] = {0, 0, 0.5, 0, 0, 0.75};
   const double rb = 0.70, rt = 0.55, h = 0.30;
   const double ab[6] = {15 * DEG, 105 * DEG, 135 * DEG, 225 * DEG, 255 * DEG, 345 * DEG};
   const double at[6] = {45 * DEG, 75 * DEG, 165 * DEG, 195 * DEG, 285 * DEG, 315 * DEG};
@@ -278,7 +278,7 @@ static titop_body *make_iso(void) {
     s.inertia[q] = titop_qty_par(&par[P_JBX + q]);
     s.inertia[3 + q] = titop_qty_num(0.0);
   }
-  s.ports.n = 3;
+  s.ports.n = 2;
   s.ports.names = names;
   s.ports.points = pts;
   titop_body *b = NULL;
@@ -418,10 +418,10 @@ typedef struct {
 } sensor;
 
 static int visible(const char *name) {
-  static const char *const created[17] = {"bus.STR.", "bus.GYRc.", "bus.GYRf.", "iso.FGS.", "bus.THR1.", "bus.THR2.",
+  static const char *const created[16] = {"bus.STR.", "bus.GYRc.", "bus.GYRf.", "iso.LOS.", "bus.THR1.", "bus.THR2.",
                                           "bus.THR3.", "bus.THR4.", "bus.THR5.", "bus.THR6.", "bus.THR7.", "bus.THR8.",
-                                          "bus.THR9.", "bus.THR10.", "bus.THR11.", "bus.THR12.", "iso.LOS."};
-  for (int k = 0; k < 17; k++)
+                                          "bus.THR9.", "bus.THR10.", "bus.THR11.", "bus.THR12."};
+  for (int k = 0; k < 16; k++)
     if (strncmp(name, created[k], strlen(created[k])) == 0) return 0;
   return 1;
 }
@@ -510,7 +510,7 @@ static titop_lft *build(void) {
   }
   /* sensors, in the spec's order */
   sensor sen[8] = {{"STR", TITOP_SENSOR_STAR_TRACKER, "bus.STR", {0}},   {"GYRc", TITOP_SENSOR_GYRO, "bus.GYRc", {0}},
-                   {"GYRf", TITOP_SENSOR_GYRO, "bus.GYRf", {0}},          {"FGS", TITOP_SENSOR_FGS, "iso.FGS", {0}},
+                   {"GYRf", TITOP_SENSOR_GYRO, "bus.GYRf", {0}},          {"FGS", TITOP_SENSOR_FGS, NULL, {0}}, /* on the LOS */
                    {"TACH1", TITOP_SENSOR_TACHOMETER, "rw1", {0}},        {"TACH2", TITOP_SENSOR_TACHOMETER, "rw2", {0}},
                    {"TACH3", TITOP_SENSOR_TACHOMETER, "rw3", {0}},        {"TACH4", TITOP_SENSOR_TACHOMETER, "rw4", {0}}};
   axis_angle(0, 1, 0, -30 * DEG, sen[0].rot);
@@ -549,7 +549,14 @@ static titop_lft *build(void) {
     if (visible(titop_lft_get_name(l0, TITOP_CHAN_OUTPUT, i))) cout[nco++] = (char *)titop_lft_get_name(l0, TITOP_CHAN_OUTPUT, i);
   size_t nbody_out = nco;
   for (int k = 0; k < 8; k++) {
-    TRY(titop_channels_sensor_names(sen[k].kind, sen[k].name, sen[k].source, sname[k], &nsn[k], ssrc[k], &nss[k]));
+    if (sen[k].source) {
+      TRY(titop_channels_sensor_names(sen[k].kind, sen[k].name, sen[k].source, sname[k], &nsn[k], ssrc[k], &nss[k]));
+    } else { /* the fine guidance sensor measures the telescope's line of sight */
+      snprintf(sname[k][0], TITOP_CHANNEL_NAME_MAX, "%s.thx", sen[k].name);
+      snprintf(sname[k][1], TITOP_CHANNEL_NAME_MAX, "%s.thy", sen[k].name);
+      nsn[k] = 2;
+      nss[k] = 0;
+    }
     for (size_t j = 0; j < nsn[k]; j++) cout[nco++] = sname[k][j];
   }
   for (int j = 0; j < 2; j++) {
@@ -577,7 +584,7 @@ static titop_lft *build(void) {
   titop_lft_free(l);
   l = red;
   for (int k = 0; k < 8; k++) {
-    if (!used[k]) continue;
+    if (!used[k] || !sen[k].source) continue;
     TRY(titop_channels_sensor(l, sen[k].kind, sen[k].source, sen[k].rot, sen[k].name, &r));
     titop_lft_free(l);
     l = r;
@@ -585,6 +592,22 @@ static titop_lft *build(void) {
   TRY(titop_optics_los_channel(l, optics, mounts, "LOS", &r));
   titop_lft_free(l);
   l = r;
+  { /* the FGS: copies of the two LOS outputs (the last two) */
+    size_t nu2, ny2;
+    titop_lft_dims(l, NULL, NULL, &nu2, &ny2);
+    size_t *rows = calloc(ny2 + 2, sizeof *rows), *cols = calloc(nu2, sizeof *cols);
+    for (size_t i = 0; i < ny2; i++) rows[i] = i;
+    rows[ny2] = ny2 - 2;
+    rows[ny2 + 1] = ny2 - 1;
+    for (size_t i = 0; i < nu2; i++) cols[i] = i;
+    TRY(titop_lft_select(l, ny2 + 2, rows, nu2, cols, &r));
+    TRY(titop_lft_set_name(r, TITOP_CHAN_OUTPUT, ny2, "FGS.thx"));
+    TRY(titop_lft_set_name(r, TITOP_CHAN_OUTPUT, ny2 + 1, "FGS.thy"));
+    free(rows);
+    free(cols);
+    titop_lft_free(l);
+    l = r;
+  }
   titop_optics_free(optics);
   TRY(titop_lft_select_names(l, no, (const char *const *)out, ni, (const char *const *)in, &r));
   titop_lft_free(l);

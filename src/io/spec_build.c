@@ -40,6 +40,13 @@ static void mount_prefix(const titop_spec *s, const spec_mount *m, char *buf, si
 
 static titop_status sensor_names(const titop_spec *s, const spec_mount *m, char outs[3][TITOP_CHANNEL_NAME_MAX],
                                  size_t *nout, char srcs[3][TITOP_CHANNEL_NAME_MAX], size_t *nsrc) {
+  if (m->optics >= 0) { /* an FGS on a telescope: the line of sight, no port motion of its own */
+    snprintf(outs[0], TITOP_CHANNEL_NAME_MAX, "%s.thx", m->name);
+    snprintf(outs[1], TITOP_CHANNEL_NAME_MAX, "%s.thy", m->name);
+    *nout = 2;
+    if (nsrc) *nsrc = 0;
+    return TITOP_OK;
+  }
   char pre[TITOP_CHANNEL_NAME_MAX];
   mount_prefix(s, m, pre, sizeof pre);
   return titop_channels_sensor_names(m->kind, m->name, pre, outs, nout, srcs, nsrc);
@@ -216,6 +223,8 @@ static titop_status plan(const titop_spec *s, const titop_lft *l0, names *in, na
     st = sensor_names(s, &s->mounts[k], nm, &n, src, &ns);
     for (size_t j = 0; j < ns && st >= 0; j++) st = names_add(raw, src[j]);
   }
+  for (size_t k = 0; k < s->nmount; k++) /* an FGS on a telescope needs the telescope */
+    if (used[k] && s->mounts[k].optics >= 0) used_opt[s->mounts[k].optics] = 1;
   for (size_t k = 0; k < s->noptics && st >= 0; k++) { /* a telescope used: keep its sources */
     char o2[2][TITOP_CHANNEL_NAME_MAX], i2[2][TITOP_CHANNEL_NAME_MAX], src[30][TITOP_CHANNEL_NAME_MAX];
     size_t ns;
@@ -226,6 +235,36 @@ static titop_status plan(const titop_spec *s, const titop_lft *l0, names *in, na
   }
   names_free(&cin);
   names_free(&cout);
+  return st;
+}
+
+/* An FGS on a telescope: outputs <fgs>.thx, thy appended, copies of the line of sight. */
+static titop_status fgs_on_telescope(const titop_spec *s, const spec_mount *m, const titop_lft *l, titop_lft **out) {
+  char los[2][TITOP_CHANNEL_NAME_MAX], fsm[2][TITOP_CHANNEL_NAME_MAX], src[30][TITOP_CHANNEL_NAME_MAX];
+  char nm[3][TITOP_CHANNEL_NAME_MAX];
+  size_t ns, n, ny = 0, nu = 0, at[2] = {0, 0};
+  spec__optics_names(s, (size_t)m->optics, los, fsm, src, &ns);
+  sensor_names(s, m, nm, &n, NULL, NULL);
+  titop_lft_dims(l, NULL, NULL, &nu, &ny);
+  titop_lft *a = NULL;
+  size_t *rows = NULL, *cols = NULL;
+  titop_status st = TITOP_OK;
+  for (int j = 0; j < 2; j++) TITOP_TRY(titop_lft_find_channel(l, TITOP_CHAN_OUTPUT, los[j], &at[j]));
+  /* [y; y_thx; y_thy]: every output, then the two LOS outputs again */
+  TITOP_TRY(titop__calloc(ny + 2, sizeof *rows, &rows));
+  TITOP_TRY(titop__calloc(nu + 1, sizeof *cols, &cols));
+  for (size_t i = 0; i < ny; i++) rows[i] = i;
+  rows[ny] = at[0];
+  rows[ny + 1] = at[1];
+  for (size_t i = 0; i < nu; i++) cols[i] = i;
+  TITOP_TRY(titop_lft_select(l, ny + 2, rows, nu, cols, &a));
+  for (int j = 0; j < 2; j++) TITOP_TRY(titop_lft_set_name(a, TITOP_CHAN_OUTPUT, ny + (size_t)j, nm[j]));
+  *out = a;
+  a = NULL;
+done:
+  free(rows);
+  free(cols);
+  titop_lft_free(a);
   return st;
 }
 
@@ -270,13 +309,15 @@ titop_status titop_spec_build(const titop_spec *s, const titop_spec_build_opts *
     size_t before, after;
     titop_lft_dims(l, &before, NULL, NULL, NULL);
     for (size_t k = 0; k < s->nmount; k++) {
-      if (!used[k]) continue;
+      if (!used[k] || s->mounts[k].optics >= 0) continue;
       char pre[TITOP_CHANNEL_NAME_MAX];
       mount_prefix(s, &s->mounts[k], pre, sizeof pre);
       TITOP_TRY(replace(&l, titop_channels_sensor(l, s->mounts[k].kind, pre, s->mounts[k].rot, s->mounts[k].name, &r), &r));
     }
     for (size_t k = 0; k < s->noptics; k++)
       if (used_opt[k]) TITOP_TRY(replace(&l, spec__optics_apply(s, k, l, &r), &r));
+    for (size_t k = 0; k < s->nmount; k++)
+      if (used[k] && s->mounts[k].optics >= 0) TITOP_TRY(replace(&l, fgs_on_telescope(s, &s->mounts[k], l, &r), &r));
     titop_lft_dims(l, &after, NULL, NULL, NULL);
     nxs = after - before;
   }

@@ -56,6 +56,8 @@ typedef struct spec_mount {
   int created;           /* 1: the port was created for this mount (its channels are hidden) */
   double rot[9];         /* sensor frame -> body frame (column-major) */
   double dir[3];         /* thruster direction, body frame, unit */
+  long optics;           /* an FGS measuring a telescope's line of sight: its index in optics
+                            (body and port unused); -1 otherwise */
 } spec_mount;
 
 /* A telescope's line of sight (spec "optics", spec_optics.c): the prescription and, per

@@ -213,18 +213,33 @@ static titop_status read_one(titop_spec *s, const cJSON *o, spec_path *p, spec_o
 
 titop_status spec__read_optics(titop_spec *s, spec_path *p) {
   const cJSON *list = cJSON_GetObjectItemCaseSensitive(s->root, "optics");
-  if (!list) return TITOP_OK;
-  size_t n = (size_t)cJSON_GetArraySize(list);
+  size_t n = list ? (size_t)cJSON_GetArraySize(list) : 0;
   if (n && !(s->optics = calloc(n, sizeof *s->optics))) return spec__fail(s, p, TITOP_E_NOMEM, "out of memory");
   titop_status st = TITOP_OK;
   size_t l0 = spec__path_key(p, "optics"), i = 0;
-  for (const cJSON *o = list->child; o && st >= 0; o = o->next, i++) {
+  for (const cJSON *o = list ? list->child : NULL; o && st >= 0; o = o->next, i++) {
     size_t l = spec__path_index(p, i);
     st = read_one(s, o, p, &s->optics[s->noptics]);
     s->noptics++; /* freed with the spec even when incomplete */
     spec__path_pop(p, l);
   }
   spec__path_pop(p, l0);
+  /* fine guidance sensors that measure a telescope (sensors come first among the mounts) */
+  for (size_t k = 0; k < s->nmount && st >= 0; k++) {
+    spec_mount *m = &s->mounts[k];
+    if (m->optics != -2) continue;
+    const cJSON *sen = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(s->root, "sensors"), (int)k);
+    const char *tel = cJSON_GetObjectItemCaseSensitive(sen, "telescope")->valuestring;
+    for (size_t j = 0; j < s->noptics; j++)
+      if (strcmp(s->optics[j].name, tel) == 0) m->optics = (long)j;
+    if (m->optics < 0) {
+      size_t l = spec__path_key(p, "sensors");
+      spec__path_index(p, k);
+      spec__path_key(p, "telescope");
+      st = spec__fail(s, p, TITOP_E_UNKNOWN_NAME, "no telescope '%s' in optics", tel);
+      spec__path_pop(p, l);
+    }
+  }
   return st;
 }
 

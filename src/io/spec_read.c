@@ -507,6 +507,7 @@ static int rigid_like(const cJSON *body) {
 static titop_status read_mount(titop_spec *s, const cJSON *o, int thruster, spec_path *p) {
   spec_mount *m = &s->mounts[s->nmount];
   memset(m, 0, sizeof *m);
+  m->optics = -1;
   titop_status st = TITOP_OK;
   const char *name = cJSON_GetObjectItemCaseSensitive(o, "name")->valuestring;
   for (size_t k = 0; k < s->nmount; k++)
@@ -550,6 +551,18 @@ static titop_status read_mount(titop_spec *s, const cJSON *o, int thruster, spec
       st = spec__fail(s, p, TITOP_E_SPEC, "a tachometer measures its wheel: no body, port or position");
     m->body = iw < 0 ? 0 : (size_t)iw;
     return st;
+  }
+  if (cJSON_GetObjectItemCaseSensitive(o, "telescope")) { /* resolved by spec__read_optics */
+    if (thruster || m->kind != TITOP_SENSOR_FGS) {
+      size_t l = spec__path_key(p, "telescope");
+      st = spec__fail(s, p, TITOP_E_SPEC, "only a fine guidance sensor (type fgs) measures a telescope");
+      spec__path_pop(p, l);
+      return st;
+    }
+    if (body || port || pos)
+      return spec__fail(s, p, TITOP_E_SPEC, "an FGS on a telescope measures its line of sight: no body, port or position");
+    m->optics = -2;
+    return TITOP_OK;
   }
   st = spec__mount_port(s, o, m->name, "a sensor or thruster", NULL, NULL, p, &m->body, &m->port, &m->created);
   for (size_t k = 0; k + 1 < s->nmount && st >= 0 && !m->created; k++)

@@ -354,6 +354,7 @@ static const spec_field F_SENSOR[] = {
     {"port", &T_NAME, 0, "an unconnected child port of that body (or position)"},
     {"position", &T_VEC3, 0, "mounting point in the body frame, m (a port is created)"},
     {"orientation", &T_ROTATION, 0, "sensor frame in the body frame"},
+    {"telescope", &T_NAME, 0, "fgs only: the telescope (optics) whose line of sight it measures, instead of a body"},
     {"rate", &T_NUMBER, 0, "simulator: sampling rate, Hz"},
     {"noise", &T_NOISE, 0, "simulator: noise"},
     {"description", &T_STRING, 0, "free text"},

@@ -2,9 +2,10 @@
 
 Built by `titop build` (the command, as users do) and evaluated here with numpy dense solves
 C (jwI - A)^-1 B + D of the exported nominal model:
-- rigid-body regime: at 1e-3 rad/s, far below every flexible mode, the LOS equals the fine
-  guidance sensor's angles (both see the bench attitude; the FGS frame is the bench frame)
-  for every bus wrench input: the frame, orientation and sign wiring of the spec;
+- rigid-body regime: at 1e-3 rad/s, far below every flexible mode, the LOS equals the attitude
+  of the optical bench (an attitude sensor added on the bench, its frame the bench frame) for
+  every bus wrench input: the frame, orientation and sign wiring of the spec; the fine
+  guidance sensor, which measures the telescope (`"telescope": "LOS"`), gives the LOS itself;
 - the FSM feedthrough equals the closed form 2 L / F and sqrt(2) L / F (L = FSM to focus,
   F = f1 f2 / (f1 + f2 - d) of the two-mirror telescope, f2 < 0 for the convex secondary);
 - isolation (item 5): from the wheel imbalance inputs, the LOS relative to the bus attitude
@@ -69,17 +70,24 @@ def models(spcm, tmp_path_factory):
             b.pop("hexapod")
             b["type"] = "rigid"
             b["description"] = "the payload mounted rigidly (no isolator)"
-    return build(spcm, tmp, "iso"), build(rigid, tmp, "rigid")
+    probe = copy.deepcopy(spcm)
+    probe["sensors"].append({"name": "BENCH", "type": "fgs", "body": "iso", "position": [0, 0, 0.5]})
+    probe["outputs"].append("BENCH.*")
+    return build(probe, tmp, "iso"), build(rigid, tmp, "rigid")
 
 
-def test_los_equals_fgs_in_the_rigid_body_regime(models):
+def test_los_equals_bench_attitude_in_the_rigid_body_regime(models):
     iso, _ = models
     ins = ["bus.P.Fx", "bus.P.Fy", "bus.P.Fz", "bus.P.Mx", "bus.P.My", "bus.P.Mz"]
     g_los = response(iso, ins, ["LOS.thx", "LOS.thy"], [1e-3])[0]
-    g_fgs = response(iso, ins, ["FGS.thx", "FGS.thy"], [1e-3])[0]
-    err = np.abs(g_los - g_fgs).max() / np.abs(g_fgs).max()
-    print(f"LOS vs FGS at 1e-3 rad/s: {err:.2e}")
+    g_bench = response(iso, ins, ["BENCH.thx", "BENCH.thy"], [1e-3])[0]
+    err = np.abs(g_los - g_bench).max() / np.abs(g_bench).max()
+    print(f"LOS vs bench attitude at 1e-3 rad/s: {err:.2e}")
     assert err < 1e-8
+    # the FGS in the focal plane measures the line of sight itself, at every frequency
+    a, b, c, d, iname, oname = iso
+    for x, y in (("FGS.thx", "LOS.thx"), ("FGS.thy", "LOS.thy")):
+        assert np.array_equal(c[oname.index(x)], c[oname.index(y)]) and np.array_equal(d[oname.index(x)], d[oname.index(y)])
     # the torque about x turns the LOS about x: the sign convention (thx = +rotation about x)
     assert g_los[0, 3].real < 0 and abs(g_los[0, 3]) > 100 * abs(g_los[0, 4])
 
@@ -132,6 +140,10 @@ BAD = [
     ("negative radius", lambda o, s: o["telescope"].update(r1=-5.52), "optics[0].telescope", "r1"),
     ("duplicate name", lambda o, s: s["optics"].append(copy.deepcopy(o)), "optics[1].name", "another telescope"),
     ("unknown field", lambda o, s: o.update(m3={"body": "tel", "port": "m1"}), "optics[0].m3", "unknown field"),
+    ("FGS on an unknown telescope", lambda o, s: [x.update(telescope="HST") for x in s["sensors"] if x["name"] == "FGS"],
+     "telescope", "no telescope 'HST'"),
+    ("gyro on a telescope", lambda o, s: [x.update(telescope="LOS") for x in s["sensors"] if x["name"] == "GYRf"],
+     "telescope", "only a fine guidance sensor"),
 ]
 
 
