@@ -162,12 +162,8 @@ static titop_status make_isolator(titop_spec *s, spec_body *b, spec_path *p, spe
   is.ports = spec__ports_of(b);
   if (st >= 0) st = titop_body_new_isolator(b->name, &is, out);
 #undef is
-  titop_status ks = spec__store_keep(s, p, a, kf);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, cf);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, dir);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, pt);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, qk);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, qc);
+  void *const kept[] = {kf, cf, dir, pt, qk, qc};
+  titop_status ks = spec__store_keep_all(s, p, a, sizeof kept / sizeof kept[0], kept);
   return st < 0 ? st : ks < 0 ? ks : st;
 }
 

@@ -149,6 +149,8 @@ struct titop_spec {
 /* Keep a malloc'd array / an LFT with the body (freed with the spec). */
 titop_status spec__store_keep(const titop_spec *s, spec_path *p, spec_store *a, void *ptr);
 titop_status spec__keep_lft(const titop_spec *s, spec_path *p, spec_store *a, titop_lft *l);
+/* Keep the n arrays ptrs (NULLs skipped); after a failure the others are freed. */
+titop_status spec__store_keep_all(const titop_spec *s, spec_path *p, spec_store *a, size_t n, void *const *ptrs);
 const cJSON *spec__field(const cJSON *o, const char *key);
 /* A quantity from a JSON value (number, parameter name, expression); the LFT kept in a. */
 titop_status spec__qty_of(const titop_spec *s, const cJSON *n, spec_path *p, spec_store *a, titop_qty *q);

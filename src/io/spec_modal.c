@@ -219,11 +219,8 @@ titop_status spec__make_flexible(titop_spec *s, spec_body *b, spec_path *p, spec
   if (st >= 0) st = titop_body_new_flexible(b->name, &fs, out);
 #undef fs
   /* the arrays the spec points into stay with the body (the simulator reads them) */
-  titop_status ks = spec__store_keep(s, p, a, dp);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, lp);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, phi);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, qom);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, qxi);
+  void *const kept[] = {dp, lp, phi, qom, qxi};
+  titop_status ks = spec__store_keep_all(s, p, a, sizeof kept / sizeof kept[0], kept);
   free(om);
   free(pidx);
   return st < 0 ? st : ks < 0 ? ks : st;
@@ -310,9 +307,8 @@ static titop_status finish_modal(titop_spec *s, spec_body *b, spec_path *p, spec
   if (st >= 0) st = titop_body_new_modal(b->name, md, 0, qom, qxi, out);
   b->elem.omega = qom;
   b->elem.xi = qxi;
-  titop_status ks = spec__store_keep(s, p, a, qom);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, qxi);
-  else free(qxi);
+  void *const kept[] = {qom, qxi};
+  titop_status ks = spec__store_keep_all(s, p, a, sizeof kept / sizeof kept[0], kept);
   free(pidx);
   return st < 0 ? st : ks < 0 ? ks : st;
 }
@@ -447,15 +443,8 @@ static titop_status fem_port(titop_spec *s, const cJSON *ties, const char *name,
   fp->leg_pos = lpos;
   fp->grid_dof0 = gdof;
   fp->grid_pos = gpos;
-  titop_status ks = spec__store_keep(s, p, a, ldof);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, gdof);
-  else free(gdof);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, lcomp);
-  else free(lcomp);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, lpos);
-  else free(lpos);
-  if (ks >= 0) ks = spec__store_keep(s, p, a, gpos);
-  else free(gpos);
+  void *const kept[] = {ldof, gdof, lcomp, lpos, gpos};
+  titop_status ks = spec__store_keep_all(s, p, a, sizeof kept / sizeof kept[0], kept);
   return st < 0 ? st : ks;
 }
 

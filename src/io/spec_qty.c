@@ -44,6 +44,16 @@ titop_status spec__store_keep(const titop_spec *s, spec_path *p, spec_store *a, 
   return TITOP_OK;
 }
 
+titop_status spec__store_keep_all(const titop_spec *s, spec_path *p, spec_store *a, size_t n, void *const *ptrs) {
+  titop_status st = TITOP_OK;
+  for (size_t k = 0; k < n; k++)
+    if (st >= 0)
+      st = spec__store_keep(s, p, a, ptrs[k]);
+    else
+      free(ptrs[k]); /* after a failure: the rest are not kept, nor leaked */
+  return st;
+}
+
 titop_status spec__keep_lft(const titop_spec *s, spec_path *p, spec_store *a, titop_lft *l) {
   if (a->nlft == a->caplft) {
     size_t cap = a->caplft ? 2 * a->caplft : 16;
