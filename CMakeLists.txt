@@ -29,6 +29,16 @@ find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 add_library(titop_cholmod INTERFACE)
 target_include_directories(titop_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(titop_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+# The simulator's variable-step integrator: SUNDIALS CVODE (Debian libsundials-dev, 6.4).
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+find_library(SUNDIALS_CVODE_LIBRARY sundials_cvode REQUIRED)
+find_library(SUNDIALS_NVECSERIAL_LIBRARY sundials_nvecserial REQUIRED)
+find_library(SUNDIALS_SUNMATRIXDENSE_LIBRARY sundials_sunmatrixdense REQUIRED)
+find_library(SUNDIALS_SUNLINSOLDENSE_LIBRARY sundials_sunlinsoldense REQUIRED)
+add_library(titop_sundials INTERFACE)
+target_include_directories(titop_sundials INTERFACE ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(titop_sundials INTERFACE ${SUNDIALS_CVODE_LIBRARY} ${SUNDIALS_NVECSERIAL_LIBRARY}
+  ${SUNDIALS_SUNMATRIXDENSE_LIBRARY} ${SUNDIALS_SUNLINSOLDENSE_LIBRARY})
 
 set(TITOP_WARN -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wjump-misses-init -Wno-unused-parameter)
 if(TITOP_WERROR)
@@ -44,7 +54,7 @@ set(TITOP_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "s
 get_filename_component(TITOP_SHARED_DATA "${TITOP_SHARED_DATA}" ABSOLUTE)
 
 file(GLOB TITOP_SOURCES CONFIGURE_DEPENDS src/core/*.c src/lft/*.c src/elements/*.c src/assembly/*.c src/io/*.c
-  src/fem/*.c src/analysis/*.c)
+  src/fem/*.c src/analysis/*.c src/sim/*.c)
 
 # One object library compiled once with -fPIC feeds both the shared and the static library.
 add_library(titop_obj OBJECT ${TITOP_SOURCES})
@@ -55,7 +65,7 @@ target_compile_definitions(titop_obj PRIVATE TITOP_BUILDING)
 target_compile_options(titop_obj PRIVATE ${TITOP_WARN} -fvisibility=hidden)
 set_target_properties(titop_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(titop_obj PUBLIC PkgConfig::OPENBLAS PkgConfig::LAPACKE PkgConfig::MATIO PkgConfig::CJSON
-  PkgConfig::ARPACK titop_cholmod)
+  PkgConfig::ARPACK titop_cholmod titop_sundials)
 
 add_library(titop SHARED $<TARGET_OBJECTS:titop_obj>)
 add_library(titop_static STATIC $<TARGET_OBJECTS:titop_obj>)
@@ -64,7 +74,7 @@ foreach(t titop titop_static)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC PkgConfig::OPENBLAS PkgConfig::LAPACKE PkgConfig::MATIO PkgConfig::CJSON
-    PkgConfig::ARPACK $<BUILD_INTERFACE:titop_cholmod> m)
+    PkgConfig::ARPACK $<BUILD_INTERFACE:titop_cholmod> $<BUILD_INTERFACE:titop_sundials> m)
 endforeach()
 set_target_properties(titop PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 set_target_properties(titop_static PROPERTIES OUTPUT_NAME titop)

@@ -10,6 +10,7 @@ packages=(
   libmatio-dev                         # MAT-file v5 export (MATLAB, Octave, scipy)
   libcjson-dev                         # the JSON spacecraft spec
   libsuitesparse-dev libarpack2-dev    # sparse FEM: CHOLMOD factorisations, ARPACK eigenvalues
+  libsundials-dev                      # the simulator's variable-step integrator (CVODE)
   libcmocka-dev                        # unit-test framework
   python3 python3-numpy python3-scipy  # /usr/bin/python3 + numpy/scipy: interop oracles and clients
   python3-pytest python3-matplotlib    # binding tests, singular-value plots

@@ -46,6 +46,7 @@
 #include "titop/channels.h"
 #include "titop/optics.h"
 #include "titop/spec.h"
+#include "titop/sim.h"
 #include "titop/io.h"
 #include "titop/fem.h"
 #include "titop/fem_cb.h"

@@ -1,0 +1,130 @@
+/* sim_internal.h -- private structures of the nonlinear simulator (docs/simulator.md).
+ *
+ * The spacecraft is a tree of links (rigid bodies or modal bodies), each joined to its
+ * parent by one joint: free (the root), fixed, revolute, prismatic, or prescribed (a driven
+ * revolute joint). A spec body becomes one link (rigid, point mass, massless, flexible,
+ * beam), a chain of 7 links (isolator: a massless base, 3 prismatic and 3 revolute joints,
+ * the moving mass on the last) or 2 links (wheel: housing, rotor on a revolute joint).
+ * A body on (or a sensor or thruster at) a port of a flexible body hangs from a chain of 3
+ * prismatic and 3 revolute joints at the port whose coordinates are the port's mode shapes times
+ * the modal coordinates (no dof of their own).
+ * Degrees of freedom ("dofs"): the root's 6 (speeds only: its attitude is a quaternion),
+ * then one per non-fixed joint and one per modal coordinate, in link order.
+ */
+#ifndef TITOP_SRC_SIM_SIM_INTERNAL_H
+#define TITOP_SRC_SIM_SIM_INTERNAL_H
+
+#include <stddef.h>
+
+#include "titop/sim.h"
+
+typedef enum sim_jtype { SJ_FREE, SJ_FIXED, SJ_REVOLUTE, SJ_PRISMATIC, SJ_PRESCRIBED } sim_jtype;
+
+typedef struct sim_link {
+  size_t parent;  /* link index, SIZE_MAX for the root */
+  size_t body;    /* spec body it belongs to */
+  sim_jtype jtype;
+  double R0[9];   /* child -> parent rotation at zero joint coordinate, column-major */
+  double p[3];    /* joint point (the link origin at zero) in the parent link's coordinates */
+  double axis[3]; /* joint axis, link coordinates (unit) */
+  size_t dof;     /* the joint's dof (index among the dofs), SIZE_MAX when none */
+  double q0, rate; /* SJ_PRESCRIBED: angle q0 + rate t */
+  double Isp[36]; /* spatial inertia at the link origin, link coordinates, translation first */
+  size_t nm;      /* modal coordinates carried by the link */
+  size_t mdof;    /* dof of the first one */
+  double *L;      /* participation factors at the origin, nm x 6 column-major (ld nm) */
+  size_t msrc;    /* a joint of a flexible body's port: driven by the modal coordinates of link msrc
+                     (SIZE_MAX: not), its coordinate mphi . eta (the port's mode-shape row) */
+  double *mphi;
+  /* kinematics at the current evaluation */
+  double R[9], pt[3]; /* rotation child -> parent, origin in parent coordinates */
+  double A[9], o[3];  /* absolute orientation (link -> inertial), origin (inertial) */
+  double V[6], Ac[6], f[6];
+} sim_link;
+
+typedef enum sim_dkind { SD_ROOT, SD_JOINT, SD_ISO, SD_ROTOR, SD_MODE, SD_SLOSH } sim_dkind;
+
+typedef struct sim_dof {
+  sim_dkind kind;
+  size_t link;   /* the link whose joint it is (modal: the link carrying it) */
+  double k, c;   /* joint: stiffness and damping about ref; mode: w^2 and 2 xi w; slosh: k_i, c_i */
+  double ref;    /* joint: the configuration angle */
+  double extra;  /* inertia on the relative motion only (N^2 J_m) */
+  size_t iso;    /* SD_ISO: isolator record; */
+  size_t icoord; /* ... and coordinate 0..5 */
+} sim_dof;
+
+typedef struct sim_iso {
+  size_t dof0;       /* its 6 dofs are dof0 .. dof0 + 5 */
+  double K[36], D[36];
+} sim_iso;
+
+typedef enum sim_ikind { SI_WRENCH, SI_DOF, SI_THRUST } sim_ikind;
+
+typedef struct sim_input {
+  sim_ikind kind;
+  size_t link, comp, dof; /* SI_DOF: comp 1 for a joint's disturbance torque */
+  double pt[3], dir[3]; /* thruster: point and direction in link coordinates */
+} sim_input;
+
+typedef enum sim_okind { SO_ROOTQ, SO_ROOTW, SO_ROOTR, SO_ROOTV, SO_SPEED, SO_POS, SO_GYRO, SO_QUAT } sim_okind;
+
+typedef struct sim_output {
+  sim_okind kind;
+  size_t link, comp, dof, mount;
+  double rot[9]; /* sensor frame -> link frame */
+} sim_output;
+
+struct titop_sim {
+  /* model */
+  size_t nlink, nlcap;
+  sim_link *links;
+  size_t ndof, ndcap; /* non-root dofs */
+  sim_dof *dofs;
+  size_t niso, nicap;
+  sim_iso *isos;
+  size_t nin, nincap;
+  sim_input *inputs;
+  size_t nout, noutcap;
+  sim_output *outputs;
+  char **xnames, **unames, **ynames;
+  size_t nx, n; /* states; generalised speeds (6 + ndof) */
+  char *root_name;
+  /* state */
+  double t, *x, *u;
+  size_t kstep; /* steps since the last set_state */
+  double t0;
+  long last_ctl, last_rec;
+  /* settings */
+  titop_sim_method method;
+  double step, rtol, atol, rec_dt;
+  double wmax; /* the fastest mode of the linearised model at the first RK4 run (rad/s), < 0: not yet */
+  titop_sim_controller_fn ctl;
+  void *ctl_user;
+  double ctl_period;
+  /* workspaces */
+  double *M, *rhs, *tau, *acc, *k1, *k2, *k3, *k4, *xt, *y;
+  size_t *lend;   /* per link: one past the last index of its subtree (links are in depth-first order) */
+  unsigned char *desc; /* workspace: link in the subtree of the current mass-matrix column */
+  /* histories */
+  size_t nsamp, scap;
+  double *ht, *hx, *hu, *hy;
+  void *cv; /* CVODE state (sim_cvode.c) */
+};
+
+/* sim_model.c */
+titop_status sim__build(titop_sim *s, const titop_spec *spec, size_t n, const char *const *names,
+                        const double *values);
+
+/* sim_dyn.c */
+titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u, double *dx);
+void sim__kinematics(titop_sim *s, double t, const double *x);
+void sim__invariants(titop_sim *s, double t, const double *x, double inv[8]);
+void sim__outputs(titop_sim *s, double t, const double *x, double *y);
+void sim__quat_dcm(const double q[4], double a[9]);
+
+/* sim_cvode.c */
+titop_status sim__cvode_advance(titop_sim *s, double tout, int reinit);
+void sim__cvode_free(titop_sim *s);
+
+#endif
