@@ -18,3 +18,6 @@ target_compile_definitions(bench_spec PRIVATE TITOP_SOURCE_DIR="${PROJECT_SOURCE
 add_executable(bench_mu bench_mu.c)
 target_link_libraries(bench_mu PRIVATE titop PkgConfig::LAPACKE m)
 target_compile_options(bench_mu PRIVATE ${TITOP_WARN})
+add_executable(bench_metrics bench_metrics.c)
+target_link_libraries(bench_metrics PRIVATE titop m)
+target_compile_options(bench_metrics PRIVATE ${TITOP_WARN})

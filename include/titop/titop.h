@@ -47,6 +47,7 @@
 #include "titop/optics.h"
 #include "titop/spec.h"
 #include "titop/sim.h"
+#include "titop/metrics.h"
 #include "titop/io.h"
 #include "titop/fem.h"
 #include "titop/fem_cb.h"
