@@ -48,6 +48,7 @@
 #include "titop/spec.h"
 #include "titop/sim.h"
 #include "titop/metrics.h"
+#include "titop/scenario.h"
 #include "titop/io.h"
 #include "titop/fem.h"
 #include "titop/fem_cb.h"

@@ -250,6 +250,15 @@ struct spec_type {
 /* The schema of a whole spec document. */
 extern const spec_type spec__schema_root;
 
+/* The schema of a scenario document (scenario.c). */
+extern const spec_type spec__schema_scenario;
+
+/* A JSON document (the file `path`, or text/len named origin) parsed and checked against
+ * `schema` with the spec's messages (origin:line: JSON path), its built-in constants (pi, deg,
+ * rpm) and "constants" read: the holder of a scenario. Free with titop_spec_free. */
+titop_status spec__read_doc(const char *path, const char *text, size_t len, const char *origin, const spec_type *schema,
+                           titop_spec **out);
+
 /* Validate node against type (pass 2). */
 titop_status spec__validate(const titop_spec *s, const cJSON *node, const spec_type *type, spec_path *p);
 

@@ -705,6 +705,34 @@ static titop_status new_spec(const char *origin, titop_spec **out) {
   return TITOP_OK;
 }
 
+titop_status spec__read_doc(const char *path, const char *text, size_t len, const char *origin, const spec_type *schema,
+                           titop_spec **out) {
+  *out = NULL;
+  titop_spec *s = NULL;
+  titop_status st = new_spec(path ? path : origin, &s);
+  if (st < 0) return st;
+  if (path)
+    st = spec__load_text(path, &s->text, &s->text_len);
+  else if (!(s->text = malloc(len + 1)))
+    st = TITOP_RAISE(TITOP_E_NOMEM, "out of memory");
+  else {
+    memcpy(s->text, text, len);
+    s->text[len] = '\0';
+    s->text_len = len;
+  }
+  spec_path p;
+  spec__path_init(&p, NULL);
+  if (st >= 0) st = spec__parse(s);
+  if (st >= 0) st = spec__validate(s, s->root, schema, &p);
+  if (st >= 0) st = read_constants(s, &p);
+  if (st < 0) {
+    titop_spec_free(s);
+    return st;
+  }
+  *out = s;
+  return st;
+}
+
 titop_status titop_spec_read_string(const char *text, size_t len, const char *origin, titop_spec **out) {
   TITOP_ENTER();
   if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");

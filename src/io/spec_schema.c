@@ -491,6 +491,71 @@ static const spec_field F_ROOT[] = {
     END_FIELDS};
 const spec_type spec__schema_root = OBJECT(F_ROOT, "a titop spacecraft spec");
 
+/* ---- the scenario document (scenario.c, docs/mission.md) ------------------------------------- */
+
+static const spec_field F_SLEW[] = {
+    {"axis", &T_VEC3, REQ, "slew axis in the spacecraft frame (normalised)"},
+    {"angle", &T_NUMBER, REQ, "slew angle, rad"},
+    {"omega", &T_NUMBER, 0, "bandwidth of the critically damped reference, rad/s"},
+    {"description", &T_STRING, 0, "free text"},
+    END_FIELDS};
+static const spec_type T_SLEW = OBJECT(F_SLEW, "the attitude change of the slew");
+static const spec_field F_SWITCH[] = {
+    {"requirements", &T_STRINGS, REQ, "the requirements that must hold to leave the phase"},
+    {"hold", &T_NUMBER, 0, "for this long, s (default 0)"},
+    END_FIELDS};
+static const spec_type T_SWITCH = OBJECT(F_SWITCH, "when the phase hands over to the next");
+static const spec_field F_PHASE[] = {
+    {"name", &T_NAME, REQ, "phase name"},
+    {"controller", &T_STRING, 0, "the controller (simulation.controllers of the spec)"},
+    {"sensors", &T_STRINGS, 0, "sensors the phase uses"},
+    {"actuators", &T_STRINGS, 0, "actuator channels (glob patterns)"},
+    {"min_duration", &T_NUMBER, 0, "earliest hand-over after the phase start, s (default 0)"},
+    {"max_duration", &T_NUMBER, 0, "latest hand-over (a time-out), s (default: the end of the timeline)"},
+    {"switch", &T_SWITCH, 0, "hand-over condition (default: at max_duration)"},
+    {"description", &T_STRING, 0, "free text"},
+    END_FIELDS};
+static const spec_type T_PHASE = OBJECT(F_PHASE, "a phase of the timeline");
+static const spec_type T_PHASES = ARRAY(&T_PHASE, "the phases, in order");
+static const char *const E_INDEX[] = {"APE", "MPE", "RPE", "PDE", "PRE", NULL};
+static const spec_type T_INDEX = {SK_ENUM, 0, 0, NULL, NULL, E_INDEX, NULL, "ESA pointing error index"};
+static const char *const E_RPE[] = {"pooled", "end", "centre", NULL};
+static const spec_type T_RPE = {SK_ENUM, 0, 0, NULL, NULL, E_RPE, NULL, "RPE window convention"};
+static const char *const E_SIGNAL[] = {"attitude", "los", NULL};
+static const spec_type T_SIGNAL = {SK_ENUM, 0, 0, NULL, NULL, E_SIGNAL, NULL, "the error signal"};
+static const char *const E_INTERP[] = {"temporal", "ensemble", "mixed", NULL};
+static const spec_type T_INTERP = {SK_ENUM, 0, 0, NULL, NULL, E_INTERP, NULL, "statistical interpretation"};
+static const spec_field F_REQ[] = {
+    {"name", &T_NAME, REQ, "requirement name"},
+    {"phase", &T_NAME, REQ, "the phase whose window it applies to"},
+    {"index", &T_INDEX, REQ, "APE, MPE, RPE, PDE or PRE"},
+    {"rpe", &T_RPE, 0, "RPE convention: pooled (default), end or centre"},
+    {"dt", &T_NUMBER, 0, "averaging window Delta t, s (MPE, RPE, PDE, PRE)"},
+    {"dts", &T_NUMBER, 0, "start-to-start separation of the two windows, s (PDE, PRE)"},
+    {"signal", &T_SIGNAL, REQ, "attitude (x, y, z of the LOS frame) or los (thx, thy)"},
+    {"axes", &T_STRINGS, REQ, "x, y, z (each axis) or los (the 2-axis angle)"},
+    {"bound", &T_NUMBER, REQ, "the requirement, rad"},
+    {"probability", &T_NUMBER, 0, "probability level P_C (default 0.95)"},
+    {"interpretation", &T_INTERP, 0, "temporal (default), ensemble or mixed"},
+    {"start", &T_NUMBER, 0, "evaluation window start after the phase start, s (default 0)"},
+    {"length", &T_NUMBER, 0, "evaluation window length, s (default: to the phase end)"},
+    {"description", &T_STRING, 0, "free text"},
+    END_FIELDS};
+static const spec_type T_REQ = OBJECT(F_REQ, "a pointing requirement");
+static const spec_type T_REQS = ARRAY(&T_REQ, "the requirements");
+static const spec_field F_SCENARIO[] = {
+    {"titop_scenario", &T_INT, REQ, "format version: 1"},
+    {"name", &T_STRING, 0, "scenario name"},
+    {"description", &T_STRING, 0, "free text"},
+    {"spec", &T_STRING, 0, "the spacecraft spec, relative to this file"},
+    {"constants", &T_CONSTS, 0, "named constants (built-ins: pi, deg, rpm)"},
+    {"duration", &T_NUMBER, REQ, "length of the timeline, s"},
+    {"slew", &T_SLEW, 0, "the slew"},
+    {"phases", &T_PHASES, REQ, "the phases"},
+    {"requirements", &T_REQS, REQ, "the requirements"},
+    END_FIELDS};
+const spec_type spec__schema_scenario = OBJECT(F_SCENARIO, "a titop mission scenario");
+
 /* ---- validation --------------------------------------------------------------------------- */
 
 static titop_status check_object(const titop_spec *s, const cJSON *node, const spec_field *common,
