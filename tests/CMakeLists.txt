@@ -102,6 +102,9 @@ if(TITOP_SYSTEM_PYTHON)
     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_spec.py)
   set_tests_properties(python.spec PROPERTIES LABELS "python;interop" ENVIRONMENT
     "${py_env};TITOP_CLI=$<TARGET_FILE:titop_cli>;TITOP_SPCM_EXAMPLE=$<TARGET_FILE:spcm_build>")
+  add_test(NAME python.metrics COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_metrics.py)
+  set_tests_properties(python.metrics PROPERTIES LABELS "python;interop" ENVIRONMENT "${py_env}")
   add_test(NAME cli.bad_specs COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_bad_specs.py)
   set_tests_properties(cli.bad_specs PROPERTIES LABELS "cli;interop" ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>")

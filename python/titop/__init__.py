@@ -14,5 +14,6 @@ from ._lib import Error, version
 from .lft import LFT, Param
 from .elements import Body, Tree
 from .spec import Spec
+from . import metrics
 
-__all__ = ["Error", "Param", "LFT", "Body", "Tree", "Spec", "version"]
+__all__ = ["Error", "Param", "LFT", "Body", "Tree", "Spec", "metrics", "version"]
