@@ -115,6 +115,9 @@ if(TITOP_SYSTEM_PYTHON)
   add_test(NAME io.spec_los COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/io/test_io_spec_los.py)
   set_tests_properties(io.spec_los PROPERTIES LABELS "io;interop" ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>")
+  add_test(NAME cli.metrics COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_metrics.py)
+  set_tests_properties(cli.metrics PROPERTIES LABELS "cli;interop" ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>")
   add_test(NAME cli.fem COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_fem.py)
   set_tests_properties(cli.fem PROPERTIES LABELS "cli;interop"

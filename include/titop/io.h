@@ -9,6 +9,7 @@
  *                                           first), nw, blk, BlockStructure, names, meta   [io-mat-1]
  *   titop_io_write_mat_ss(path, G)          .mat: plain A B C D and names                    [io-mat-ss]
  *   titop_io_write_mat_arrays(path, n, vars, content)  .mat: named matrices and strings   [io-mat-arrays]
+ *   titop_io_read_mat_array(path, name, &M, &text)  one named matrix or string of any .mat
  *   titop_io_read_mat(path, &L)             a titop export, or any .mat with plain A B C D   [io-read-1]
  *   titop_io_write_samples(path, L, n, seed)  .mat: n evaluated models as 3-D arrays         [io-samples]
  *   titop_io_write_samples_cb(..., progress, user)  the same with a progress report per sample
@@ -227,6 +228,18 @@ TITOP_API titop_status titop_io_write_csv(const char *dir, const titop_lft *a);
  *            by Octave with -v7 and -v6: the same model, bitwise).
  */
 TITOP_API titop_status titop_io_read_mat(const char *path, titop_lft **out);
+
+/* titop_io_read_mat_array -- one named variable of a MAT v5 file (a simulation run, a
+ * Craig-Bampton result, any file titop_io_write_mat_arrays or MATLAB wrote).
+ * Purpose:   a real full 2-D double matrix into *m (column-major copy, finite entries), or a
+ *            character array into *text (UTF-8).
+ * Arguments: path, name [in]; m [out] or NULL; text [out] or NULL (at least one).
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_IO (not a readable MAT file: as titop_io_read_mat);
+ *            TITOP_E_UNKNOWN_NAME (no such variable); TITOP_E_SPEC (another class or shape than
+ *            asked, complex, N-D); TITOP_E_NONFINITE (naming the entry); TITOP_E_NOMEM.
+ * Cost:      O(variable size). Ownership: caller frees *m (titop_mat_free) and *text (free).
+ * Verified:  tests/cli/test_cli_metrics.py (the run files of titop sim and scipy's files). */
+TITOP_API titop_status titop_io_read_mat_array(const char *path, const char *name, titop_mat **m, char **text);
 
 #ifdef __cplusplus
 }

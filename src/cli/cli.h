@@ -28,6 +28,7 @@ int cmd_info(int argc, char **argv);
 int cmd_eval(int argc, char **argv);
 int cmd_sample(int argc, char **argv);
 int cmd_fem(int argc, char **argv);
+int cmd_metrics(int argc, char **argv);
 int cmd_freq(int argc, char **argv);    /* cmd_analysis.c */
 int cmd_norm(int argc, char **argv);    /* cmd_analysis.c */
 int cmd_margins(int argc, char **argv); /* cmd_analysis.c */

@@ -94,6 +94,15 @@ static const cli_verb verbs[] = {
      "  titop: clamped at the parent port P, children released: D_P, L_P, omega, Phi_<child>\n"
      "  (row k = mode k at the port), points; --keep K the lowest K cantilever modes; --spec\n"
      "  writes a \"flexible\" body (docs/spec.md) holding the same data with damping XI.\n"},
+    {"metrics", cmd_metrics, "ESA pointing error indices of recorded time histories",
+     "usage: titop metrics RUN --signal NAME[,NAME] [--signal ...] --index APE|MPE|RPE|PDE [--dt S] [--dts S]\n"
+     "                     [--rpe pooled|end|centre] [--p P] [--interpretation temporal] [--from T0] [--to T1]\n"
+     "                     [--bound B] [--series y|x|u]\n"
+     "  RUN: a titop sim run file (t, y, output_names; --series x or u for the states or inputs) or\n"
+     "  a CSV whose first column is the time (s) and whose header names the channels. Each\n"
+     "  --signal is one channel, or two for the 2-axis angle; the samples with T0 <= t <= T1 are\n"
+     "  used (uniformly sampled). Prints the index (its window convention stated), its P-quantile\n"
+     "  (default 0.95) over time, its rms and max, and PASS/FAIL against --bound (docs/metrics.md).\n"},
     {"validate", cmd_validate, "check a spacecraft spec without building it",
      "usage: titop validate SPEC\n"
      "  Read SPEC (JSON, docs/spec.md): syntax, schema, parameters, expressions, references,\n"

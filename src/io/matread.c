@@ -650,3 +650,40 @@ done:
   titop__names_free(dexp, ndexp);
   return st;
 }
+
+titop_status titop_io_read_mat_array(const char *path, const char *name, titop_mat **m, char **text) {
+  const char *fn = __func__;
+  TITOP_ENTER();
+  if (m) *m = NULL;
+  if (text) *text = NULL;
+  if (!path || !name) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", !path ? "path" : "name");
+  if (!m && !text) TITOP_FAIL(TITOP_E_NULL, "m and text are both NULL");
+  titop_status st = TITOP_OK;
+  reader r;
+  memset(&r, 0, sizeof r);
+  r.fn = fn;
+  r.path = path;
+  matvar_t *v = NULL;
+  size_t rows = 0, cols = 0;
+  TITOP_IO_TRY(titop__mat_scan(fn, path, path));
+  r.mat = Mat_Open(path, MAT_ACC_RDONLY);
+  if (!r.mat) TITOP_IO_GOTO(TITOP_E_IO, "%s: libmatio cannot open it as a MAT file", path);
+  if (!has_var(&r, name)) TITOP_IO_GOTO(TITOP_E_UNKNOWN_NAME, "%s: no variable '%s'", path, name);
+  TITOP_IO_TRY(get_var(&r, name, 1, &v));
+  if (v->class_type == MAT_C_CHAR) {
+    if (!text) TITOP_IO_GOTO(TITOP_E_SPEC, "%s: %s is a string, expected a real double matrix", path, name);
+    TITOP_IO_TRY(get_string(&r, v, name, text));
+  } else {
+    if (!m) TITOP_IO_GOTO(TITOP_E_SPEC, "%s: %s is not a string (class %s)", path, name, class_name(v->class_type));
+    TITOP_IO_TRY(check_double(&r, v, name, &rows, &cols));
+    TITOP_IO_TRY(titop_mat_new_from(rows, cols, v->data, rows ? rows : 1, m));
+  }
+done:
+  for (size_t k = 0; k < r.nheld; k++) Mat_VarFree(r.held[k]);
+  if (r.mat) Mat_Close(r.mat);
+  if (st < 0 && text) {
+    free(*text);
+    *text = NULL;
+  }
+  return st;
+}
