@@ -54,7 +54,7 @@ set(TITOP_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "s
 get_filename_component(TITOP_SHARED_DATA "${TITOP_SHARED_DATA}" ABSOLUTE)
 
 file(GLOB TITOP_SOURCES CONFIGURE_DEPENDS src/core/*.c src/lft/*.c src/elements/*.c src/assembly/*.c src/io/*.c
-  src/fem/*.c src/analysis/*.c src/sim/*.c src/metrics/*.c)
+  src/fem/*.c src/analysis/*.c src/sim/*.c src/metrics/*.c src/mission/*.c)
 
 # One object library compiled once with -fPIC feeds both the shared and the static library.
 add_library(titop_obj OBJECT ${TITOP_SOURCES})

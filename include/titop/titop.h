@@ -49,6 +49,7 @@
 #include "titop/sim.h"
 #include "titop/metrics.h"
 #include "titop/scenario.h"
+#include "titop/mission.h"
 #include "titop/io.h"
 #include "titop/fem.h"
 #include "titop/fem_cb.h"
