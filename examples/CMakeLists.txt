@@ -12,6 +12,14 @@ titop_add_example(assembly spacecraft_tree)
 titop_add_example(c spcm_build)
 target_compile_definitions(spcm_build PRIVATE TITOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# A user controller for `titop sim --controller` (titop/controller.h): a shared module that does
+# not link with libtitop; checked by tests/cli/test_cli_sim.py and tests/python/test_sim.py.
+add_library(pd_controller MODULE c/pd_controller.c)
+target_include_directories(pd_controller PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_options(pd_controller PRIVATE ${TITOP_WARN} -fvisibility=hidden)
+target_link_libraries(pd_controller PRIVATE m)
+set_target_properties(pd_controller PROPERTIES PREFIX "")
+
 # The Python example (the binding on Debian's interpreter, matplotlib): PNGs in the build tree.
 find_program(TITOP_EXAMPLE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(TITOP_EXAMPLE_PYTHON)

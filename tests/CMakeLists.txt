@@ -122,6 +122,17 @@ if(TITOP_SYSTEM_PYTHON)
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_fem.py)
   set_tests_properties(cli.fem PROPERTIES LABELS "cli;interop"
     ENVIRONMENT "TITOP_CLI=$<TARGET_FILE:titop_cli>;TITOP_SHARED_DATA=${TITOP_SHARED_DATA}")
+  # the simulator's interfaces: titop sim / linearize, a controller library, the binding's Sim
+  set(sim_env "TITOP_CLI=$<TARGET_FILE:titop_cli>;OPENBLAS_NUM_THREADS=1")
+  if(TITOP_BUILD_EXAMPLES)
+    list(APPEND sim_env "TITOP_PD_CONTROLLER=$<TARGET_FILE:pd_controller>")
+  endif()
+  add_test(NAME cli.sim COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_sim.py)
+  set_tests_properties(cli.sim PROPERTIES LABELS "cli;sim;interop" ENVIRONMENT "${sim_env}")
+  add_test(NAME python.sim COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sim.py)
+  set_tests_properties(python.sim PROPERTIES LABELS "python;sim;interop" ENVIRONMENT "${py_env};${sim_env}")
   add_test(NAME cli.octave COMMAND ${TITOP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_octave.py
     $<TARGET_FILE:titop_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_octave)
   set_tests_properties(cli.octave PROPERTIES LABELS "cli;interop" SKIP_RETURN_CODE 77)

@@ -33,6 +33,9 @@
  *   titop_sim_run(S, duration)                            integrate, record
  *   titop_sim_history(S, series, &data, &nrow, &nsamp)    recorded time histories
  *   titop_sim_linearize(S, &G)                            central-difference Jacobian at the state
+ *   titop_sim_get_method(S, &method, &step, &rtol, &atol) the integrator and time grid in use
+ *   titop_sim_plugin_new(S, path, args, &P), titop_sim_plugin_get(P, ...), titop_sim_plugin_free(P)
+ *                                                          a controller library (titop/controller.h)
  *
  * Every function returns a titop_status (titop/status.h); titop_errmsg() names the culprit.
  */
@@ -40,6 +43,7 @@
 #define TITOP_SIM_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "titop/spec.h"
 #include "titop/ss.h"
@@ -150,7 +154,9 @@ TITOP_API titop_status titop_sim_get_state(const titop_sim *sim, size_t n, doubl
 
 /* ---- operations ------------------------------------------------------------------------- */
 
-/* titop_sim_deriv -- dx = f(t, x, u), the equations of motion (docs/simulator.md eq. (S1)-(S6)).
+/* titop_sim_deriv -- dx = f(t, x, u), the equations of motion (docs/simulator.md eq. (S1)-(S6)), with the
+ *            non-ideal effects in force (section 10: environment, wheel limits and friction, imbalance,
+ *            the thrusters' modulated thrust at t).
  * Arguments: t [in] s; x [in] nx; u [in] nu commands (NULL: the held commands); dx [out] nx.
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_NOTSPD (mass matrix not positive definite at x);
  *            TITOP_E_NONFINITE (x or u).
@@ -187,7 +193,10 @@ TITOP_API titop_status titop_sim_invariants(titop_sim *sim, double t, const doub
  *            the time); the controller's negative status; TITOP_E_NOCONV (CVODE failed, with its flag);
  *            TITOP_E_NOTSPD; TITOP_E_NOMEM. On failure the histories recorded so far are kept and the
  *            state is that of the last good sample.
- * Cost:      4 evaluations of titop_sim_deriv per RK4 step.
+ * Method:    at each grid time: the sensors due are sampled (section 10.4), the controller is called, the
+ *            thrusters' on-times are set (10.2), the sample is recorded; a step is split at every valve
+ *            closing inside it (event).
+ * Cost:      4 evaluations of titop_sim_deriv per RK4 step (and sub-step).
  * Verified:  tests/sim/test_sim_conservation.c, tests/sim/test_sim_closedform.c, tests/sim/test_sim_errors.c
  *            (determinism: bit-identical reruns). */
 TITOP_API titop_status titop_sim_run(titop_sim *sim, double duration);
@@ -228,6 +237,122 @@ TITOP_API titop_status titop_sim_history(const titop_sim *sim, titop_sim_series 
  * Cost:      2 (nx + nu) evaluations of titop_sim_deriv.
  * Verified:  tests/sim/test_sim_lft.c (frequencies and frequency responses equal the LFT's). */
 TITOP_API titop_status titop_sim_linearize(titop_sim *sim, titop_ss **out);
+
+/* titop_sim_get_method -- the integrator, its time grid (s) and CVODE tolerances in use (the spec's
+ *            simulation.step or the default until titop_sim_set_method); NULL outputs skipped.
+ * Returns:   TITOP_OK; TITOP_E_NULL. Verified: tests/python/test_sim.py. */
+TITOP_API titop_status titop_sim_get_method(const titop_sim *sim, titop_sim_method *method, double *step,
+                                            double *rtol, double *atol);
+
+/* ---- user controllers in shared libraries (titop/controller.h, docs/controller.md) ----- */
+
+typedef struct titop_sim_plugin titop_sim_plugin;
+
+/* titop_sim_plugin_new -- load a controller library and install it as the controller of sim.
+ * Purpose:   dlopen(path), look up titop_controller_init and titop_controller_step (and the
+ *            optional titop_controller_free), call init with the simulator's output and command
+ *            names, map the controller's sensors and actuators to them, and call
+ *            titop_sim_set_controller(sim, ..., rate): every 1/rate s the named outputs are passed
+ *            to titop_controller_step and the named commands it writes are held (the others keep
+ *            their held values).
+ * Arguments: sim  [in,out] the simulation the controller drives;
+ *            path [in] the library (a name without '/' is searched as dlopen does);
+ *            args [in] a string handed to init as desc->args (NULL: "");
+ *            out  [out] the loaded controller, NULL on failure.
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (empty path; the period not a multiple of the step,
+ *            from titop_sim_set_controller); TITOP_E_IO (the library does not load: dlerror's text);
+ *            TITOP_E_SPEC (a required symbol missing, init failed (its message), rate <= 0);
+ *            TITOP_E_UNKNOWN_NAME (a sensor or actuator the simulation does not have); TITOP_E_NOMEM.
+ *            During titop_sim_run: a non-zero return of step gives TITOP_E_ARG, a NaN or infinite
+ *            command TITOP_E_NONFINITE, each naming the library, the time (and the channel).
+ * Ownership: caller frees with titop_sim_plugin_free after the last titop_sim_run of sim (or after
+ *            titop_sim_set_controller(sim, NULL, NULL, 0), or titop_sim_free(sim)). Not thread-safe.
+ * Verified:  tests/cli/test_cli_sim.py (examples/c/pd_controller.c, errors), tests/python/test_sim.py. */
+TITOP_API titop_status titop_sim_plugin_new(titop_sim *sim, const char *path, const char *args,
+                                            titop_sim_plugin **out);
+/* titop_sim_plugin_get -- the controller's rate (Hz) and numbers of sensors and actuators; NULL outputs skipped.
+ * Returns TITOP_OK; TITOP_E_NULL. */
+TITOP_API titop_status titop_sim_plugin_get(const titop_sim_plugin *p, double *rate, size_t *ny, size_t *nu);
+/* titop_sim_plugin_free -- call titop_controller_free (if exported) and unload; NULL is a no-op. */
+TITOP_API void titop_sim_plugin_free(titop_sim_plugin *p);
+
+/* ==== non-ideal effects: environment, wheels, thrusters, sensors (docs/simulator.md section 10) ====
+ *   titop_sim_set_effects(S, mask), titop_sim_get_effects(S, &mask)   which effects act
+ *   titop_sim_set_seed(S, seed)                                        the noise streams' seed
+ *   titop_sim_set_pwm(S, period, quantum, tau)                         thruster modulation
+ *   titop_sim_set_sun(S, dir)                                          Sun direction (inertial)
+ *   titop_sim_env_wrench(S, t, x, f)                                   environment wrench on the root
+ * Every effect comes from the spec (simulation.orbit and environment; a wheel's torque_max,
+ * speed_max, friction, imbalance; a thruster's thrust_max, min_on_time, min_impulse_bit; a
+ * sensor's rate and noise) and is on by default where the spec gives it; the mask switches whole
+ * families off, e.g. for the linearisation against the LFT (which has none of them). */
+
+/* The effect families (bits of the mask). */
+#define TITOP_SIM_EFFECT_GRAVITY_GRADIENT 0x01u /* 3 n^2 r x (J_c r) on the whole spacecraft */
+#define TITOP_SIM_EFFECT_SRP 0x02u              /* solar radiation pressure at the centre of pressure */
+#define TITOP_SIM_EFFECT_WHEEL_LIMITS 0x04u     /* motor torque and speed saturation */
+#define TITOP_SIM_EFFECT_WHEEL_FRICTION 0x08u   /* Coulomb, viscous and Stribeck friction */
+#define TITOP_SIM_EFFECT_WHEEL_IMBALANCE 0x10u  /* static and dynamic imbalance (rotor mass properties) */
+#define TITOP_SIM_EFFECT_THRUSTER_PWM 0x20u     /* pulse-width modulation, minimum impulse bit, lag */
+#define TITOP_SIM_EFFECT_SENSORS 0x40u          /* sampling, zero-order hold, noise, quantisation */
+#define TITOP_SIM_EFFECT_ALL 0x7fu
+
+/* titop_sim_set_effects -- switch the non-ideal effect families on or off.
+ * Purpose:   the model of docs/simulator.md section 10: with mask 0 the simulator is the ideal model
+ *            of sections 2-5 (the LFT's physics); each bit adds its family where the spec gives it.
+ * Arguments: mask [in] an OR of TITOP_SIM_EFFECT_* (default TITOP_SIM_EFFECT_ALL).
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (a bit outside TITOP_SIM_EFFECT_ALL).
+ * Method:    the imbalance changes the rotors' spatial inertia at once; the others act in
+ *            titop_sim_deriv and the run loop. The RK4 stability limit found at the first run is kept.
+ * Cost:      O(number of wheels).
+ * Verified:  tests/sim/test_sim_lft.c (mask 0 on the SPCM), tests/sim/test_sim_wheel.c, test_sim_env.c. */
+TITOP_API titop_status titop_sim_set_effects(titop_sim *sim, unsigned mask);
+/* titop_sim_get_effects -- the mask in force. Returns TITOP_OK; TITOP_E_NULL. Verified: tests/sim/test_sim_sensor.c. */
+TITOP_API titop_status titop_sim_get_effects(const titop_sim *sim, unsigned *mask);
+
+/* titop_sim_set_seed -- the seed of every noise stream, and restart the sensor models.
+ * Purpose:   noise source j of sensor m draws sample k from Philox4x64-10 stream (seed, 16 m + j),
+ *            sub-stream k (titop/rng.h): histories are a pure function of (spec, values, seed).
+ * Arguments: seed [in] any value (default the spec's simulation.seed, else 0).
+ * Returns:   TITOP_OK; TITOP_E_NULL.
+ * Method:    the random-walk and Gauss-Markov biases restart from their initial draws, the held
+ *            measurements are dropped (the next sample is taken at the next sampling instant).
+ * Verified:  tests/sim/test_sim_sensor.c (same seed bit-identical; another seed changes the noisy
+ *            outputs only). */
+TITOP_API titop_status titop_sim_set_seed(titop_sim *sim, uint64_t seed);
+
+/* titop_sim_set_pwm -- the thrusters' pulse-width modulation (docs/simulator.md eq. [sim-thr-pwm]).
+ * Purpose:   every `period` s the command u of a thruster with a thrust_max F becomes the on-time
+ *            T_on = clip(u / F, 0, 1) period, rounded to whole quanta, suppressed (0) below the
+ *            spec's min_on_time or min_impulse_bit; the thrust F kappa(t) lags the valve by a
+ *            first-order rise and fall of time constant tau.
+ * Arguments: period  [in] s, > 0 and a whole number of steps; 0: the controller period (else the step);
+ *            quantum [in] on-time quantum, s, >= 0 (0: none);
+ *            tau     [in] rise and fall time constant, s, >= 0 (0: ideal edges).
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_NONFINITE; TITOP_E_ARG (negative value; period not a
+ *            whole number of steps).
+ * Method:    closed-form kappa on each phase; the run ends an integration step at every valve
+ *            closing inside it (event), so RK4 integrates a smooth thrust on each sub-step (exact
+ *            for ideal edges; O((h / tau)^4) relative for the lag).
+ * Verified:  tests/sim/test_sim_thruster.c (impulse of a pulse train, suppressed pulses). */
+TITOP_API titop_status titop_sim_set_pwm(titop_sim *sim, double period, double quantum, double tau);
+
+/* titop_sim_set_sun -- the Sun direction (inertial frame, any non-zero length; default [1 0 0]).
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_NONFINITE; TITOP_E_ARG (zero vector).
+ * Verified:  tests/sim/test_sim_env.c. */
+TITOP_API titop_status titop_sim_set_sun(titop_sim *sim, const double dir[3]);
+
+/* titop_sim_env_wrench -- the environment's wrench on the spacecraft at (t, x).
+ * Purpose:   f = [F; M] in the root frame, M about the root's origin P: the gravity-gradient couple
+ *            3 n^2 r_b x (J_c r_b) (simulation.md G.1; r_b the zenith in the root frame on the
+ *            circular orbit, J_c the composite inertia about the centre of mass c at the current
+ *            configuration) plus the SRP force F = -P C_r A s_hat at c + d (G.2), i.e.
+ *            M += (c + d) x F. Zero for the families switched off or absent from the spec.
+ * Arguments: t [in] s (the orbit phase n t); x [in] nx; f [out] 6.
+ * Returns:   TITOP_OK; TITOP_E_NULL.
+ * Cost:      O(N) in the links (the composite inertia).
+ * Verified:  tests/sim/test_sim_env.c (the formula with J computed independently, several attitudes). */
+TITOP_API titop_status titop_sim_env_wrench(titop_sim *sim, double t, const double *x, double f[6]);
 
 #ifdef __cplusplus
 }

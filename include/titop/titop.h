@@ -47,6 +47,7 @@
 #include "titop/optics.h"
 #include "titop/spec.h"
 #include "titop/sim.h"
+#include "titop/controller.h"
 #include "titop/metrics.h"
 #include "titop/scenario.h"
 #include "titop/mission.h"

@@ -2,7 +2,8 @@
 
 Parameters (Param), uncertain LFTs with their algebra, evaluation, sampling and reduction
 (LFT), the TITOP elements and the tree assembly (Body, Tree), spacecraft specs (Spec), and
-the .mat / CSV export (LFT.write_mat, LFT.read_mat, LFT.write_csv, LFT.write_samples).
+the .mat / CSV export (LFT.write_mat, LFT.read_mat, LFT.write_csv, LFT.write_samples), and the
+nonlinear simulator (Sim: runs, numpy histories, linearisation, controllers).
 Matrices are numpy arrays; the library's column-major storage maps to Fortran order.
 Every library failure raises titop.Error carrying the library's message.
 
@@ -15,5 +16,6 @@ from .lft import LFT, Param
 from .elements import Body, Tree
 from .spec import Spec
 from . import metrics
+from .sim import Sim
 
-__all__ = ["Error", "Param", "LFT", "Body", "Tree", "Spec", "metrics", "version"]
+__all__ = ["Error", "Param", "LFT", "Body", "Tree", "Spec", "metrics", "Sim", "version"]

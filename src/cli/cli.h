@@ -34,6 +34,8 @@ int cmd_norm(int argc, char **argv);    /* cmd_analysis.c */
 int cmd_margins(int argc, char **argv); /* cmd_analysis.c */
 int cmd_reduce(int argc, char **argv);  /* cmd_analysis.c */
 int cmd_mu(int argc, char **argv);      /* cmd_analysis.c */
+int cmd_sim(int argc, char **argv);       /* cmd_sim.c */
+int cmd_linearize(int argc, char **argv); /* cmd_sim.c */
 
 /* ---- models (cli_model.c) ----------------------------------------------------------- */
 

@@ -94,6 +94,35 @@ static const cli_verb verbs[] = {
      "  titop: clamped at the parent port P, children released: D_P, L_P, omega, Phi_<child>\n"
      "  (row k = mode k at the port), points; --keep K the lowest K cantilever modes; --spec\n"
      "  writes a \"flexible\" body (docs/spec.md) holding the same data with damping XI.\n"},
+    {"sim", cmd_sim, "time histories of the nonlinear simulator (optionally with a controller library)",
+     "usage: titop sim SPEC [--set NAME=VALUE ...] [--duration T] [--seed S] [--method rk4|cvode]\n"
+     "                 [--step DT] [--rtol R --atol A] [--record DT] [--input NAME=VALUE ...]\n"
+     "                 [--state NAME=VALUE ...] [--controller lib.so [--controller-args STR]]\n"
+     "                 [--ideal] [-o run.mat] [--csv DIR] [--quiet]\n"
+     "  Simulate the spacecraft of SPEC (docs/simulator.md) at the --set parameter values (the\n"
+     "  others nominal) from rest for T s (default 10): states, sensor and truth outputs and the\n"
+     "  commands, every --record DT s (default every step; with CVODE every controller period).\n"
+     "  --method rk4 (fixed step DT, default the spec's simulation.step; must be below RK4's\n"
+     "  stability limit, named in the error) or cvode (DT the grid of the records and controller).\n"
+     "  --input NAME=VALUE holds a command (N, N m); --state NAME=VALUE sets an initial state\n"
+     "  (the quaternion is normalised). --controller: a shared library with the C ABI of\n"
+     "  titop/controller.h (docs/controller.md), called at its rate with zero-order hold.\n"
+     "  --seed S: the seed of every noise stream (default the spec's simulation.seed).\n"
+     "  --ideal: no environment, wheel limits, friction, imbalance, PWM or sensor models (the\n"
+     "  LFT's physics); by default every effect the spec gives acts (docs/simulator.md).\n"
+     "  -o run.mat: t (ns x 1), x, y, u (ns x channels), state_names, output_names,\n"
+     "  input_names (comma-separated), settings [T DT record seed], method, status.\n"
+     "  --csv DIR: states.csv, outputs.csv, inputs.csv (header t,<names>). Progress on stderr.\n"
+     "  A run that fails part-way writes what it recorded (status names the error) and exits 1.\n"},
+    {"linearize", cmd_linearize, "the simulator's numerical Jacobian about rest (A B C D)",
+     "usage: titop linearize SPEC [--set NAME=VALUE ...] [--input NAME=VALUE ...] [--state NAME=VALUE ...]\n"
+     "                       [--with-effects] -o lin.mat\n"
+     "  Linearise the nonlinear simulator by central differences (titop_sim_linearize) about rest\n"
+     "  at the --set parameter values (array angles, wheel speeds; the others nominal): plain\n"
+     "  A B C D with InputName, OutputName, StateName (docs/io.md), the channel names of the\n"
+     "  LFT where they exist (inputs; the root acceleration <root>.P.ax..alz; modal states).\n"
+     "  The model is the ideal one, the LFT's physics (--with-effects: the spec's environment,\n"
+     "  friction, ... included where they are differentiable).\n"},
     {"metrics", cmd_metrics, "ESA pointing error indices of recorded time histories",
      "usage: titop metrics RUN --signal NAME[,NAME] [--signal ...] --index APE|MPE|RPE|PDE [--dt S] [--dts S]\n"
      "                     [--rpe pooled|end|centre] [--p P] [--interpretation temporal] [--from T0] [--to T1]\n"

@@ -248,7 +248,8 @@ static void rnea(titop_sim *s, const double *vel, const double *acc, const doubl
     crf(l->V, h, t6);
     for (int k = 0; k < 6; k++) l->f[k] = f[k] + t6[k];
   }
-  if (u)
+  if (u) {
+    for (int k = 0; k < 6; k++) s->links[0].f[k] -= s->fenv[k]; /* the environment (sim_env.c) */
     for (size_t i = 0; i < s->nin; i++) {
       const sim_input *in = &s->inputs[i];
       if (in->kind == SI_WRENCH) {
@@ -262,6 +263,7 @@ static void rnea(titop_sim *s, const double *vel, const double *acc, const doubl
         }
       }
     }
+  }
   for (size_t i = s->nlink; i-- > 0;) {
     sim_link *l = &s->links[i];
     if (l->jtype == SJ_FREE) {
@@ -358,13 +360,27 @@ static void applied(const titop_sim *s, const double *x, const double *u, double
     }
   }
   for (size_t i = 0; i < s->nin; i++)
-    if (s->inputs[i].kind == SI_DOF) q[6 + s->inputs[i].dof] += u[i];
+    if (s->inputs[i].kind == SI_DOF && !s->dofs[s->inputs[i].dof].wheel1) q[6 + s->inputs[i].dof] += u[i];
+  for (size_t i = 0; i < s->nwheel; i++) { /* motor torque limited, friction (sim_wheel.c) */
+    const sim_wheel *w = &s->wheels[i];
+    q[6 + w->dof] += sim__wheel_torque(s, w, w->input == SIZE_MAX ? 0.0 : u[w->input], ud[w->dof]);
+  }
+}
+
+/* The commands as applied at t: the thrusters' modulated thrust (sim_thr.c); the others as given. */
+static const double *applied_commands(titop_sim *s, double t, const double *u) {
+  if (!s->nthr) return u;
+  memcpy(s->ueff, u, s->nin * sizeof *u);
+  for (size_t i = 0; i < s->nthr; i++) s->ueff[s->thrs[i].input] = sim__thr_force(s, &s->thrs[i], t, u[s->thrs[i].input]);
+  return s->ueff;
 }
 
 titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u, double *dx) {
   size_t n = s->n, nd = s->ndof;
   const double *vel = x + 7 + nd;
   sim__kinematics(s, t, x);
+  u = applied_commands(s, t, u);
+  sim__env_wrench(s, t, x, s->fenv);
   /* bias: C(q, v) minus the external wrenches */
   memset(s->acc, 0, n * sizeof *s->acc);
   rnea(s, vel, s->acc, u, s->tau);

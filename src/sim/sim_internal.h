@@ -15,6 +15,7 @@
 #define TITOP_SRC_SIM_SIM_INTERNAL_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "titop/sim.h"
 
@@ -30,6 +31,7 @@ typedef struct sim_link {
   size_t dof;     /* the joint's dof (index among the dofs), SIZE_MAX when none */
   double q0, rate; /* SJ_PRESCRIBED: angle q0 + rate t */
   double Isp[36]; /* spatial inertia at the link origin, link coordinates, translation first */
+  double Isp0[36]; /* the same without the wheel imbalance (sim_wheel.c switches between them) */
   size_t nm;      /* modal coordinates carried by the link */
   size_t mdof;    /* dof of the first one */
   double *L;      /* participation factors at the origin, nm x 6 column-major (ld nm) */
@@ -52,6 +54,7 @@ typedef struct sim_dof {
   double extra;  /* inertia on the relative motion only (N^2 J_m) */
   size_t iso;    /* SD_ISO: isolator record; */
   size_t icoord; /* ... and coordinate 0..5 */
+  size_t wheel1; /* SD_ROTOR: 1 + its record in wheels (0: none) */
 } sim_dof;
 
 typedef struct sim_iso {
@@ -74,6 +77,39 @@ typedef struct sim_output {
   size_t link, comp, dof, mount;
   double rot[9]; /* sensor frame -> link frame */
 } sim_output;
+
+/* A reaction wheel's simulator data (sim_wheel.c): limits, friction, imbalance. */
+typedef struct sim_wheel {
+  size_t dof, rotor;   /* the rotor dof and link */
+  size_t input;        /* its motor-torque command, SIZE_MAX when none */
+  double tmax, smax;   /* torque and speed limits (N m, rad/s); 0: none */
+  double tc, cv, beta, tst; /* Coulomb, viscous, Stribeck speed, breakaway (0: none) */
+  double us, ud;       /* static (kg m) and dynamic (kg m^2) imbalance */
+  double e1[3];        /* the rotor-fixed transverse axis of the imbalance at phi = 0 */
+  double dI[36];       /* the imbalance's increment of the rotor's spatial inertia */
+} sim_wheel;
+
+/* A thruster's pulse-width modulation (sim_thr.c): the valve opens at ta with the thrust
+ * factor at ka and closes at tb; first-order rise and fall with time constant tau. */
+typedef struct sim_thr {
+  size_t input;
+  double fmax, tmin, mib; /* maximum thrust (N), minimum on-time (s), minimum impulse bit (N s) */
+  double ta, tb, ka;
+  int pwm;                /* the spec gives thrust_max: modulated */
+} sim_thr;
+
+/* A sensor's measurement model (sim_sensor.c). */
+typedef struct sim_sensor {
+  size_t mount, out0, nout; /* its outputs out0 .. out0 + nout - 1 */
+  sim_okind kind;           /* SO_GYRO, SO_QUAT or SO_SPEED */
+  double rate;              /* Hz, 0: sampled at every step */
+  double nea[3], arw[3], rrw[3], bias[3], binst[3], sf[3], lfe[3], dens[3], quant[3];
+  int model;                /* 1: a rate or a noise source is given (else ideal, continuous) */
+  /* state */
+  long k;                   /* index of the last sample taken, -1: none */
+  double beta[3], gm[3], lph[3]; /* random-walk bias, Gauss-Markov bias, LFE phase */
+  double held[4];           /* the measurement held (zero-order hold) */
+} sim_sensor;
 
 struct titop_sim {
   /* model */
@@ -102,6 +138,22 @@ struct titop_sim {
   titop_sim_controller_fn ctl;
   void *ctl_user;
   double ctl_period;
+  /* non-ideal effects (sim_env.c, sim_wheel.c, sim_thr.c, sim_sensor.c) */
+  unsigned effects;          /* TITOP_SIM_EFFECT_* enabled */
+  size_t nwheel, nthr, nsens, nsens_out; /* nsens_out: the sensor outputs come first */
+  sim_wheel *wheels;
+  sim_thr *thrs;
+  sim_sensor *sens;
+  double pwm_period, pwm_quantum, pwm_tau; /* s; 0: the controller period / none / ideal edges */
+  long last_pwm;
+  uint64_t seed;
+  int gg, srp;               /* the spec's environment */
+  double orb_n, orb_inc, orb_raan, srp_area, srp_cr, srp_cp[3], sun[3];
+  double fenv[6];            /* the environment's wrench on the root (root coordinates, at its origin) */
+  double *ueff;              /* the commands as applied (saturated, modulated) */
+  double *xs;                /* the state at the start of a step split by events (restored on failure) */
+  int linearizing;           /* titop_sim_linearize: a modulated thruster acts by its mean thrust u */
+  double seg_mid;            /* midpoint of the run's current sub-step (NaN outside a run: sim_thr.c) */
   /* workspaces */
   double *M, *rhs, *tau, *acc, *k1, *k2, *k3, *k4, *xt, *y;
   size_t *lend;   /* per link: one past the last index of its subtree (links are in depth-first order) */
@@ -122,6 +174,29 @@ void sim__kinematics(titop_sim *s, double t, const double *x);
 void sim__invariants(titop_sim *s, double t, const double *x, double inv[8]);
 void sim__outputs(titop_sim *s, double t, const double *x, double *y);
 void sim__quat_dcm(const double q[4], double a[9]);
+
+/* sim_env.c */
+titop_status sim__env_build(titop_sim *s, const titop_spec *spec);
+void sim__composite(const titop_sim *s, double *mass, double G[3], double J[9]); /* inertial, kinematics current */
+void sim__env_wrench(titop_sim *s, double t, const double *x, double f[6]);
+
+/* sim_wheel.c */
+titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, size_t rotor, size_t dof, double mass);
+void sim__wheel_effects(titop_sim *s);
+double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double omega);
+
+/* sim_thr.c */
+titop_status sim__thr_build(titop_sim *s, const titop_spec *spec);
+void sim__thr_schedule(titop_sim *s, double t, double period);
+double sim__thr_force(const titop_sim *s, const sim_thr *th, double t, double u);
+double sim__thr_next_edge(const titop_sim *s, double t0, double t1);
+
+/* sim_sensor.c */
+titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec);
+void sim__sensor_reset(titop_sim *s);
+int sim__sensor_due(const titop_sim *s, double t);
+void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
+void sim__sensor_apply(const titop_sim *s, double *y);
 
 /* sim_cvode.c */
 titop_status sim__cvode_advance(titop_sim *s, double tout, int reinit);

@@ -354,7 +354,7 @@ static titop_status build_wheel(const ctx *c, size_t b, size_t first) {
     for (int q = 0; q < 3; q++) r->Isp[(a + 3) + 6 * (q + 3)] = iw * u[a] * u[q]; /* rotor: axial inertia */
   if ((st = add_dof(s, SD_ROTOR, l, &d)) < 0) return st;
   s->links[l].dof = d;
-  return TITOP_OK;
+  return sim__wheel_add(s, c->spec, b, l, d, m); /* limits, friction, imbalance (sim_wheel.c) */
 }
 
 /* The joint of body b on its first link l (docs/simulator.md section 2.3). */
@@ -591,6 +591,7 @@ static titop_status make_names(ctx *c) {
     }
   }
   first_sensor_out = s->nout;
+  s->nsens_out = first_sensor_out;
   static const sim_okind rk[4] = {SO_ROOTQ, SO_ROOTW, SO_ROOTR, SO_ROOTV};
   static const size_t rn[4] = {4, 3, 3, 3};
   for (int g = 0; g < 4; g++)
@@ -663,6 +664,21 @@ titop_status sim__build(titop_sim *s, const titop_spec *spec, size_t n, const ch
         if (st < 0) break;
       }
     }
+  }
+  /* the non-ideal effects: environment, thrusters, sensors; the rotors' inertia without imbalance */
+  if (st >= 0) st = sim__env_build(s, spec);
+  if (st >= 0) st = sim__thr_build(s, spec);
+  if (st >= 0) st = sim__sensor_build(s, spec);
+  if (st >= 0) {
+    for (size_t i = 0; i < s->nlink; i++) memcpy(s->links[i].Isp0, s->links[i].Isp, sizeof s->links[i].Isp0);
+    for (size_t i = 0; i < s->nin; i++)
+      if (s->inputs[i].kind == SI_DOF && s->dofs[s->inputs[i].dof].wheel1)
+        s->wheels[s->dofs[s->inputs[i].dof].wheel1 - 1].input = i;
+    s->effects = TITOP_SIM_EFFECT_ALL;
+    const cJSON *sim = spec__field(spec->root, "simulation"), *seed = sim ? spec__field(sim, "seed") : NULL;
+    if (cJSON_IsNumber(seed) && seed->valuedouble >= 0.0) s->seed = (uint64_t)seed->valuedouble;
+    sim__sensor_reset(s);
+    sim__wheel_effects(s);
   }
   free(c.entry);
   return st;

@@ -46,6 +46,7 @@ static void free_names(char **v, size_t n) {
 static void rebase(titop_sim *s) {
   s->last_ctl = s->last_ctl == (long)s->kstep ? 0 : -1;
   s->last_rec = s->last_rec == (long)s->kstep ? 0 : -1;
+  s->last_pwm = s->last_pwm == (long)s->kstep ? 0 : -1;
   s->t0 = s->t;
   s->kstep = 0;
 }
@@ -54,6 +55,7 @@ static void clear_history(titop_sim *s) {
   s->nsamp = 0;
   s->last_rec = -1;
   s->last_ctl = -1;
+  s->last_pwm = -1;
 }
 
 /* Steps of length s->step in dt, or 0 when dt is not a whole number of steps. */
@@ -82,6 +84,7 @@ static titop_status record(titop_sim *s) {
   memcpy(s->hx + k * s->nx, s->x, s->nx * sizeof *s->x);
   memcpy(s->hu + k * s->nin, s->u, s->nin * sizeof *s->u);
   sim__outputs(s, s->t, s->x, s->hy + k * s->nout);
+  sim__sensor_apply(s, s->hy + k * s->nout); /* the held measurements */
   s->nsamp++;
   return TITOP_OK;
 }
@@ -89,6 +92,7 @@ static titop_status record(titop_sim *s) {
 /* The controller at the current time: u = fn(t, y), checked finite. */
 static titop_status control(titop_sim *s) {
   sim__outputs(s, s->t, s->x, s->y);
+  sim__sensor_apply(s, s->y);
   memcpy(s->xt, s->u, s->nin * sizeof *s->u); /* the held commands, kept if the controller fails */
   titop__err_reset();
   titop_status st = s->ctl(s->ctl_user, s->t, s->nout, s->y, s->nin, s->xt);
@@ -103,13 +107,25 @@ static titop_status control(titop_sim *s) {
   return TITOP_OK;
 }
 
-/* Controller and record at step index k, each once. */
-static titop_status sample(titop_sim *s, size_t kctl, size_t krec) {
+/* Sensor samples due now (sim_sensor.c), from the ideal outputs. */
+static void sense(titop_sim *s) {
+  if (!s->nsens || !sim__sensor_due(s, s->t)) return;
+  sim__outputs(s, s->t, s->x, s->y);
+  sim__sensor_sample(s, s->t, s->y);
+}
+
+/* Sensors, controller, thruster modulation and record at step index k, each once. */
+static titop_status sample(titop_sim *s, size_t kctl, size_t krec, size_t kpwm) {
   titop_status st;
   long k = (long)s->kstep;
+  sense(s);
   if (s->ctl && kctl && s->kstep % kctl == 0 && s->last_ctl != k) {
     s->last_ctl = k;
     if ((st = control(s)) < 0) return st;
+  }
+  if (s->nthr && kpwm && s->kstep % kpwm == 0 && s->last_pwm != k) {
+    s->last_pwm = k;
+    sim__thr_schedule(s, s->t, (double)kpwm * s->step);
   }
   if (krec && s->kstep % krec == 0 && s->last_rec != k) {
     s->last_rec = k;
@@ -125,10 +141,9 @@ static titop_status check_state(const titop_sim *s, const double *x, double t) {
 }
 
 /* One classical RK4 step of length h from (t, x), commands held (eq. (S7)). */
-static titop_status rk4_step(titop_sim *s, double h) {
+static titop_status rk4_step(titop_sim *s, double t, double h) {
   size_t nx = s->nx;
   titop_status st;
-  double t = s->t;
   if ((st = sim__deriv(s, t, s->x, s->u, s->k1)) < 0) return st;
   for (size_t i = 0; i < nx; i++) s->xt[i] = s->x[i] + 0.5 * h * s->k1[i];
   if ((st = check_state(s, s->xt, t + 0.5 * h)) < 0 || (st = sim__deriv(s, t + 0.5 * h, s->xt, s->u, s->k2)) < 0) return st;
@@ -198,6 +213,11 @@ void titop_sim_free(titop_sim *s) {
   free(s->hx);
   free(s->hu);
   free(s->hy);
+  free(s->wheels);
+  free(s->thrs);
+  free(s->sens);
+  free(s->ueff);
+  free(s->xs);
   free(s);
 }
 
@@ -232,6 +252,8 @@ titop_status titop_sim_new(const titop_spec *spec, size_t n, const char *const *
   if (st >= 0) st = titop__calloc(s->nout ? s->nout : 1, sizeof *s->y, &s->y);
   if (st >= 0) st = titop__calloc(s->nlink, sizeof *s->lend, &s->lend);
   if (st >= 0) st = titop__calloc(s->nlink, sizeof *s->desc, &s->desc);
+  if (st >= 0) st = titop__calloc(s->nin ? s->nin : 1, sizeof *s->ueff, &s->ueff);
+  if (st >= 0) st = titop__calloc(nx, sizeof *s->xs, &s->xs);
   if (st >= 0) { /* subtree ends: parents precede their children */
     for (size_t i = 0; i < s->nlink; i++) s->lend[i] = i + 1;
     for (size_t i = s->nlink; i-- > 1;)
@@ -255,6 +277,7 @@ titop_status titop_sim_new(const titop_spec *spec, size_t n, const char *const *
   s->rtol = 1e-10;
   s->atol = 1e-12;
   s->wmax = -1.0;
+  s->seg_mid = NAN;
   clear_history(s);
   /* the mass matrix at rest must be positive definite (a massless free root is not) */
   if ((st = sim__deriv(s, 0.0, s->x, s->u, s->k1)) < 0) {
@@ -390,24 +413,40 @@ titop_status titop_sim_run(titop_sim *s, double duration) {
   if (s->ctl && !kctl) /* the step changed after the controller was set */
     TITOP_FAIL(TITOP_E_ARG, "the controller period %g s is not a whole number of steps of %g s", s->ctl_period, s->step);
   if (!krec) TITOP_FAIL(TITOP_E_ARG, "the record interval %g s is not a whole number of steps of %g s", s->rec_dt, s->step);
+  size_t kpwm = s->pwm_period > 0.0 ? steps_in(s, s->pwm_period) : kctl ? kctl : 1;
+  if (!kpwm) TITOP_FAIL(TITOP_E_ARG, "the PWM period %g s is not a whole number of steps of %g s", s->pwm_period, s->step);
   titop_status st = TITOP_OK;
   if (s->method == TITOP_SIM_RK4 && nsteps && (st = rk4_stable(s)) < 0) return st;
   int reinit = 1;
   for (size_t k = 0; k < nsteps; k++) {
-    long before = s->last_ctl;
-    if ((st = sample(s, kctl, krec)) < 0) return st;
-    if (s->method == TITOP_SIM_RK4) {
-      if ((st = rk4_step(s, s->step)) < 0) return st;
-    } else {
-      if (s->last_ctl != before) reinit = 1; /* the commands jumped: restart the multistep method */
-      double tout = s->t0 + (double)(s->kstep + 1) * s->step;
-      if ((st = sim__cvode_advance(s, tout, reinit)) < 0) return st;
-      reinit = 0;
+    long before = s->last_ctl, pbefore = s->last_pwm;
+    if ((st = sample(s, kctl, krec, kpwm)) < 0) break;
+    double t = s->t, tend = s->t0 + (double)(s->kstep + 1) * s->step;
+    if (s->last_ctl != before || s->last_pwm != pbefore) reinit = 1; /* the commands jumped: restart CVODE */
+    int split = 0;
+    while (t < tend) { /* sub-steps ended by the thrusters' valve closings (events, sim_thr.c) */
+      double te = sim__thr_next_edge(s, t, tend);
+      if (te < tend && !split++) memcpy(s->xs, s->x, s->nx * sizeof *s->x);
+      s->seg_mid = 0.5 * (t + te);
+      if (s->method == TITOP_SIM_RK4) {
+        st = rk4_step(s, t, te - t);
+      } else {
+        s->t = t;
+        st = sim__cvode_advance(s, te, reinit);
+        reinit = te < tend;
+      }
+      if (st < 0) break;
+      t = te;
     }
+    s->seg_mid = NAN;
+    s->t = s->t0 + (double)s->kstep * s->step;
+    if (st < 0 && split) memcpy(s->x, s->xs, s->nx * sizeof *s->x); /* the last good sample's state */
+    if (st < 0) return st;
     s->kstep++;
     s->t = s->t0 + (double)s->kstep * s->step;
   }
-  return sample(s, kctl, krec);
+  if (st < 0) return st;
+  return sample(s, kctl, krec, kpwm);
 }
 
 /* ---- queries ----------------------------------------------------------------------------------------- */
@@ -523,7 +562,10 @@ titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
         u[j - nz] += sg ? -h : h;
       }
       z_to_x(s, s->x, z, x);
-      TITOP_TRY(sim__deriv(s, s->t, x, u, dx));
+      s->linearizing = 1;
+      st = sim__deriv(s, s->t, x, u, dx);
+      s->linearizing = 0;
+      TITOP_TRY(st);
       dx_to_dz(s, x, dx, sg ? dzm : dzp);
     }
     double *col = j < nz ? a + nz * j : b + nz * (j - nz);
@@ -568,4 +610,65 @@ done:
   free(d);
   free(u);
   return st;
+}
+
+/* ---- non-ideal effects (docs/simulator.md section 10) ------------------------------------------------ */
+
+titop_status titop_sim_set_effects(titop_sim *s, unsigned mask) {
+  TITOP_ENTER();
+  if (!s) TITOP_FAIL(TITOP_E_NULL, "sim is NULL");
+  if (mask & ~TITOP_SIM_EFFECT_ALL) TITOP_FAIL(TITOP_E_ARG, "mask = 0x%x has bits outside TITOP_SIM_EFFECT_ALL (0x%x)", mask, TITOP_SIM_EFFECT_ALL);
+  s->effects = mask;
+  sim__wheel_effects(s);
+  sim__cvode_free(s); /* the right-hand side changed */
+  return TITOP_OK;
+}
+
+titop_status titop_sim_get_effects(const titop_sim *s, unsigned *mask) {
+  TITOP_ENTER();
+  if (!s || !mask) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", s ? "mask" : "sim");
+  *mask = s->effects;
+  return TITOP_OK;
+}
+
+titop_status titop_sim_set_seed(titop_sim *s, uint64_t seed) {
+  TITOP_ENTER();
+  if (!s) TITOP_FAIL(TITOP_E_NULL, "sim is NULL");
+  s->seed = seed;
+  sim__sensor_reset(s);
+  return TITOP_OK;
+}
+
+titop_status titop_sim_set_pwm(titop_sim *s, double period, double quantum, double tau) {
+  TITOP_ENTER();
+  if (!s) TITOP_FAIL(TITOP_E_NULL, "sim is NULL");
+  if (!isfinite(period) || !isfinite(quantum) || !isfinite(tau))
+    TITOP_FAIL(TITOP_E_NONFINITE, "period, quantum, tau = %g, %g, %g", period, quantum, tau);
+  if (period < 0.0 || quantum < 0.0 || tau < 0.0)
+    TITOP_FAIL(TITOP_E_ARG, "%s = %g must be >= 0", period < 0.0 ? "period" : quantum < 0.0 ? "quantum" : "tau",
+               period < 0.0 ? period : quantum < 0.0 ? quantum : tau);
+  if (period > 0.0 && !steps_in(s, period))
+    TITOP_FAIL(TITOP_E_ARG, "period = %g s is not a whole number of steps of %g s", period, s->step);
+  s->pwm_period = period;
+  s->pwm_quantum = quantum;
+  s->pwm_tau = tau;
+  return TITOP_OK;
+}
+
+titop_status titop_sim_set_sun(titop_sim *s, const double dir[3]) {
+  TITOP_ENTER();
+  if (!s || !dir) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", s ? "dir" : "sim");
+  if (!isfinite(dir[0]) || !isfinite(dir[1]) || !isfinite(dir[2]))
+    TITOP_FAIL(TITOP_E_NONFINITE, "dir = [%g %g %g]", dir[0], dir[1], dir[2]);
+  if (dir[0] == 0.0 && dir[1] == 0.0 && dir[2] == 0.0) TITOP_FAIL(TITOP_E_ARG, "dir is the zero vector");
+  memcpy(s->sun, dir, 3 * sizeof *dir);
+  return TITOP_OK;
+}
+
+titop_status titop_sim_env_wrench(titop_sim *s, double t, const double *x, double f[6]) {
+  TITOP_ENTER();
+  if (!s || !x || !f) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", !s ? "sim" : !x ? "x" : "f");
+  sim__kinematics(s, t, x);
+  sim__env_wrench(s, t, x, f);
+  return TITOP_OK;
 }

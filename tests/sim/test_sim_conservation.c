@@ -306,6 +306,9 @@ static void test_spcm_conserves(void **state) {
     fail_msg("%s", titop_errmsg());
   titop_sim *sim = NULL;
   if (titop_sim_new(spec, 0, NULL, NULL, &sim) < 0) fail_msg("%s", titop_errmsg());
+  /* a closed conservative system: the spec's environment, wheel friction and saturation off; the
+     imbalance (rotor mass properties: conservative, simulation.md D.1) stays on */
+  assert_int_equal(titop_sim_set_effects(sim, TITOP_SIM_EFFECT_WHEEL_IMBALANCE), TITOP_OK);
   size_t nx;
   titop_sim_dims(sim, &nx, NULL, NULL);
   double *x = malloc(nx * sizeof *x);

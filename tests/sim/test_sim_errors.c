@@ -153,10 +153,11 @@ static void test_setting_and_run_errors(void **state) {
   assert_int_equal(titop_sim_history(sim, TITOP_SIM_STATES, &d, &nr, &ns), TITOP_OK);
   assert_true(ns >= 1);
   titop_sim_free(sim);
-  /* the SPCM at its spec's step (0.01 s): RK4 would be unstable for its 3.2e3 rad/s mode */
+  /* the SPCM at a 0.01 s step: RK4 would be unstable for its 3.2e3 rad/s mode */
   titop_spec *spcm = NULL;
   if (titop_spec_read_file(TITOP_SOURCE_DIR "/data/spcm.json", &spcm) < 0) fail_msg("%s", titop_errmsg());
   assert_int_equal(titop_sim_new(spcm, 0, NULL, NULL, &sim), TITOP_OK);
+  assert_int_equal(titop_sim_set_method(sim, TITOP_SIM_RK4, 0.01, 0, 0), TITOP_OK); /* the spec's is 5e-4 s */
   expect(titop_sim_run(sim, 0.01), TITOP_E_ARG, "unstable");
   print_message("%s\n", titop_errmsg());
   assert_int_equal(titop_sim_set_method(sim, TITOP_SIM_RK4, 5e-4, 0, 0), TITOP_OK);

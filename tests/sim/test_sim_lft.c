@@ -93,6 +93,9 @@ static void compare(const char *label, titop_spec *spec, size_t np, const char *
     titop_sim *sim = NULL;
     titop_status st = titop_sim_new(spec, np, pnames, pv, &sim);
     if (st < 0) fail_msg("%s", titop_errmsg());
+    /* the LFT has no environment, friction, saturation, imbalance, modulation or noise (issue 8:
+       "environment off"); the SPCM's spec gives all of them */
+    assert_int_equal(titop_sim_set_effects(sim, 0), TITOP_OK);
     titop_ss *gs = NULL, *gl = NULL;
     if (titop_sim_linearize(sim, &gs) < 0) fail_msg("%s", titop_errmsg());
     if (titop_lft_eval(lft, np, pnames, pv, &gl) < 0) fail_msg("%s", titop_errmsg());
