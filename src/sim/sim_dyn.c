@@ -85,7 +85,7 @@ static void xfor_add(const sim_link *l, const double fc[6], double fp[6]) {
   }
 }
 
-static void rot_axis(const double e[3], double a, double r[9]) {
+void sim__rot_axis(const double e[3], double a, double r[9]) {
   double c = cos(a), s = sin(a), v = 1.0 - c;
   r[0] = c + e[0] * e[0] * v;
   r[1] = e[1] * e[0] * v + e[2] * s;
@@ -155,7 +155,7 @@ void sim__kinematics(titop_sim *s, double t, const double *x) {
     memcpy(l->pt, l->p, sizeof l->pt);
     if (l->jtype == SJ_REVOLUTE || l->jtype == SJ_PRESCRIBED) {
       double r[9];
-      rot_axis(l->axis, joint_coord(s, l, t, x), r);
+      sim__rot_axis(l->axis, joint_coord(s, l, t, x), r);
       mm3(l->R0, r, l->R);
     } else {
       memcpy(l->R, l->R0, sizeof l->R);

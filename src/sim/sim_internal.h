@@ -17,6 +17,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <cjson/cJSON.h>
+
 #include "titop/sim.h"
 
 typedef enum sim_jtype { SJ_FREE, SJ_FIXED, SJ_REVOLUTE, SJ_PRISMATIC, SJ_PRESCRIBED } sim_jtype;
@@ -201,5 +203,11 @@ void sim__sensor_apply(const titop_sim *s, double *y);
 /* sim_cvode.c */
 titop_status sim__cvode_advance(titop_sim *s, double tout, int reinit);
 void sim__cvode_free(titop_sim *s);
+
+/* Rodrigues: the rotation about the unit axis e by the angle a (column-major) (sim_dyn.c). */
+void sim__rot_axis(const double e[3], double a, double r[9]);
+/* The JSON object named `name` in the spec's array `list` ("sensors", "thrusters") and its
+ * index, NULL when absent (sim_sensor.c). */
+const cJSON *sim__spec_item(const titop_spec *spec, const char *list, const char *name, size_t *index);
 
 #endif

@@ -52,19 +52,6 @@ static void eye3(double r[9]) {
   r[0] = r[4] = r[8] = 1.0;
 }
 
-/* Rodrigues: rotation about unit axis e by angle a (column-major). */
-static void rot_axis(const double e[3], double a, double r[9]) {
-  double c = cos(a), s = sin(a), v = 1.0 - c;
-  r[0] = c + e[0] * e[0] * v;
-  r[1] = e[1] * e[0] * v + e[2] * s;
-  r[2] = e[2] * e[0] * v - e[1] * s;
-  r[3] = e[0] * e[1] * v - e[2] * s;
-  r[4] = c + e[1] * e[1] * v;
-  r[5] = e[2] * e[1] * v + e[0] * s;
-  r[6] = e[0] * e[2] * v + e[1] * s;
-  r[7] = e[1] * e[2] * v - e[0] * s;
-  r[8] = c + e[2] * e[2] * v;
-}
 
 static void mat3mul(const double a[9], const double b[9], double c[9]) {
   for (int j = 0; j < 3; j++)
@@ -382,7 +369,7 @@ static titop_status build_joint(const ctx *c, size_t b, size_t l) {
     for (int q = 0; q < 3; q++) lk->Isp[(a + 3) + 6 * (q + 3)] += jj * js->axis[a] * js->axis[q];
   if (js->mode == TITOP_JOINT_LOCKED) {
     double r[9], r0[9];
-    rot_axis(js->axis, ref, r);
+    sim__rot_axis(js->axis, ref, r);
     memcpy(r0, lk->R0, sizeof r0);
     mat3mul(r0, r, lk->R0);
     return TITOP_OK;

@@ -41,8 +41,8 @@
 
 enum { SRC_RRW = 1, SRC_ARW = 2, SRC_GM = 3, SRC_NEA = 4, SRC_WHITE = 5, SRC_GM0 = 6, SRC_LFE = 7 };
 
-static const cJSON *sensor_node(const titop_spec *spec, const char *name, size_t *index) {
-  const cJSON *arr = spec__field(spec->root, "sensors"), *it;
+const cJSON *sim__spec_item(const titop_spec *spec, const char *list, const char *name, size_t *index) {
+  const cJSON *arr = spec__field(spec->root, list), *it;
   size_t i = 0;
   cJSON_ArrayForEach(it, arr) {
     const cJSON *n = spec__field(it, "name");
@@ -104,7 +104,7 @@ titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec) {
     se->nout = 1;
     se->kind = s->outputs[i].kind;
     size_t k = 0;
-    const cJSON *node = sensor_node(spec, spec->mounts[se->mount].name, &k), *noise = spec__field(node, "noise");
+    const cJSON *node = sim__spec_item(spec, "sensors", spec->mounts[se->mount].name, &k), *noise = spec__field(node, "noise");
     spec_path p;
     spec__path_init(&p, "sensors");
     spec__path_index(&p, k);

@@ -29,19 +29,6 @@
 #define LIMIT_TOL 1e-9
 #define EDGE_TOL 1e-9
 
-static const cJSON *thruster_node(const titop_spec *spec, const char *name, size_t *index) {
-  const cJSON *arr = spec__field(spec->root, "thrusters"), *it;
-  size_t i = 0;
-  cJSON_ArrayForEach(it, arr) {
-    const cJSON *n = spec__field(it, "name");
-    if (cJSON_IsString(n) && strcmp(n->valuestring, name) == 0) {
-      *index = i;
-      return it;
-    }
-    i++;
-  }
-  return NULL;
-}
 
 titop_status sim__thr_build(titop_sim *s, const titop_spec *spec) {
   size_t n = 0;
@@ -53,7 +40,7 @@ titop_status sim__thr_build(titop_sim *s, const titop_spec *spec) {
     sim_thr *th = &s->thrs[s->nthr++];
     th->input = i;
     size_t k = 0;
-    const cJSON *node = thruster_node(spec, s->unames[i], &k);
+    const cJSON *node = sim__spec_item(spec, "thrusters", s->unames[i], &k);
     spec_path p;
     spec__path_init(&p, "thrusters");
     spec__path_index(&p, k);
