@@ -433,13 +433,7 @@ titop_status titop_fem_read_dmig(const char *path, titop_fem_matset **out) {
   if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
   *out = NULL;
   if (!path) TITOP_FAIL(TITOP_E_NULL, "path is NULL");
-  char *buf = NULL;
-  size_t size = 0;
-  titop_status st = titop__fem_slurp(__func__, path, &buf, &size);
-  if (st < 0) return st;
-  st = read_dmig(__func__, path, buf, size, NULL, out);
-  free(buf);
-  return st;
+  return titop__fem_read_set_file(__func__, path, read_dmig, NULL, out);
 }
 
 titop_status titop_fem_read_dmig_named(const char *path, const char *name, titop_spmat **out) {
@@ -447,16 +441,5 @@ titop_status titop_fem_read_dmig_named(const char *path, const char *name, titop
   if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
   *out = NULL;
   if (!path || !name) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", !path ? "path" : "name");
-  char *buf = NULL;
-  size_t size = 0;
-  titop_fem_matset *set = NULL;
-  titop_status st = titop__fem_slurp(__func__, path, &buf, &size);
-  if (st < 0) return st;
-  st = read_dmig(__func__, path, buf, size, name, &set);
-  free(buf);
-  if (st < 0) return st;
-  *out = set->mat[0];
-  set->n = 0;
-  titop_fem_matset_free(set);
-  return st;
+  return titop__fem_read_named_file(__func__, path, read_dmig, name, out);
 }

@@ -55,6 +55,16 @@ struct titop_fem_matset {
 /* Read the whole file into a NUL-terminated buffer (*size excludes the NUL). */
 titop_status titop__fem_slurp(const char *func, const char *path, char **buf, size_t *size);
 
+/* A reader of a multi-matrix format on a buffer: every matrix, or only the one named `only`. */
+typedef titop_status (*titop__fem_set_reader)(const char *func, const char *label, const void *data, size_t size,
+                                              const char *only, titop_fem_matset **out);
+/* The matrices of the file `path` read by rd (the whole file in memory, then freed). */
+titop_status titop__fem_read_set_file(const char *func, const char *path, titop__fem_set_reader rd, const char *only,
+                                      titop_fem_matset **out);
+/* The matrix named `only` of the file `path` read by rd (the set's only matrix, taken over). */
+titop_status titop__fem_read_named_file(const char *func, const char *path, titop__fem_set_reader rd, const char *only,
+                                        titop_spmat **out);
+
 /* Line cursor over a buffer (not necessarily NUL-terminated). */
 typedef struct fem_text {
   const char *label;     /* file name for messages */

@@ -560,13 +560,7 @@ titop_status titop_fem_read_op4(const char *path, titop_fem_matset **out) {
   if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
   *out = NULL;
   if (!path) TITOP_FAIL(TITOP_E_NULL, "path is NULL");
-  char *buf = NULL;
-  size_t size = 0;
-  titop_status st = titop__fem_slurp(__func__, path, &buf, &size);
-  if (st < 0) return st;
-  st = read_op4(__func__, path, buf, size, NULL, out);
-  free(buf);
-  return st;
+  return titop__fem_read_set_file(__func__, path, read_op4, NULL, out);
 }
 
 titop_status titop_fem_read_op4_named(const char *path, const char *name, titop_spmat **out) {
@@ -579,16 +573,5 @@ titop_status titop_fem_read_op4_named(const char *path, const char *name, titop_
   for (const char *c = name; *c && n < 8; c++) key[n++] = *c;
   while (n > 0 && key[n - 1] == ' ') n--;
   key[n] = '\0';
-  char *buf = NULL;
-  size_t size = 0;
-  titop_fem_matset *set = NULL;
-  titop_status st = titop__fem_slurp(__func__, path, &buf, &size);
-  if (st < 0) return st;
-  st = read_op4(__func__, path, buf, size, key, &set);
-  free(buf);
-  if (st < 0) return st;
-  *out = set->mat[0];
-  set->n = 0;
-  titop_fem_matset_free(set);
-  return st;
+  return titop__fem_read_named_file(__func__, path, read_op4, key, out);
 }

@@ -211,3 +211,25 @@ int titop__fem_parse_ffmt(const char *s, size_t len, fem_ffmt *f) {
   f->letter = letter;
   return 1;
 }
+
+titop_status titop__fem_read_set_file(const char *func, const char *path, titop__fem_set_reader rd, const char *only,
+                                      titop_fem_matset **out) {
+  char *buf = NULL;
+  size_t size = 0;
+  titop_status st = titop__fem_slurp(func, path, &buf, &size);
+  if (st < 0) return st;
+  st = rd(func, path, buf, size, only, out);
+  free(buf);
+  return st;
+}
+
+titop_status titop__fem_read_named_file(const char *func, const char *path, titop__fem_set_reader rd, const char *only,
+                                        titop_spmat **out) {
+  titop_fem_matset *set = NULL;
+  titop_status st = titop__fem_read_set_file(func, path, rd, only, &set);
+  if (st < 0) return st;
+  *out = set->mat[0];
+  set->n = 0;
+  titop_fem_matset_free(set);
+  return st;
+}
