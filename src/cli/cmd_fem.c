@@ -400,18 +400,17 @@ static int run_titop(fem_args *a) {
   int rc = CLI_OK;
   if (a->keep > nm) {
     fprintf(stderr, "titop %s: --keep %zu: the reduced model has %zu cantilever modes\n", a->verb, a->keep, nm);
-    rc = CLI_BAD_INPUT;
+    titop_cb_flex_free(fl);
+    return CLI_BAD_INPUT;
   }
   size_t nk = a->keep ? a->keep : nm;
   /* effective masses (titop.md 3.2): the translational ones of the kept modes against the mass */
   double eff[6] = {0};
   for (size_t k = 0; k < nk; k++)
     for (size_t c = 0; c < 6; c++) eff[c] += lp[k + nm * c] * lp[k + nm * c];
-  if (rc == CLI_OK) {
-    print_freqs("cantilever frequencies", nk, w);
-    printf("  mass %.6g kg; kept modes carry %.2f %% (x), %.2f %% (y), %.2f %% (z) of it as effective mass\n", dp[0],
-           100 * eff[0] / dp[0], 100 * eff[1] / dp[7], 100 * eff[2] / dp[14]);
-  }
+  print_freqs("cantilever frequencies", nk, w);
+  printf("  mass %.6g kg; kept modes carry %.2f %% (x), %.2f %% (y), %.2f %% (z) of it as effective mass\n", dp[0],
+         100 * eff[0] / dp[0], 100 * eff[1] / dp[7], 100 * eff[2] / dp[14]);
   /* the kept modes: L_P nk x 6, Phi per child nk x 6 (row k = mode k at the port) */
   double *lk = calloc(6 * nk + 1, sizeof *lk), *sh = calloc(6 * nk * (nc ? nc : 1) + 1, sizeof *sh);
   double *pts = calloc(3 * a->nport, sizeof *pts);
