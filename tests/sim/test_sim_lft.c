@@ -16,6 +16,8 @@
  *     (Frobenius above, largest entry below: both bound the singular-value ratio from above).
  * Tolerances: issue 8; the differences are O(h^2) = 1e-12 truncation plus round-off.
  */
+#define _POSIX_C_SOURCE 200809L
+
 #include <complex.h>
 #include <math.h>
 #include <setjmp.h>
@@ -28,6 +30,7 @@
 
 #include <cmocka.h>
 #include <lapacke.h>
+#include <unistd.h>
 
 #include "sim_specs.h"
 #include "testutil.h"
@@ -224,6 +227,73 @@ static void test_body_on_flexible_port(void **state) {
   titop_spec_free(spec);
 }
 
+/* Write a sparse matrix as a Matrix Market coordinate file. */
+static void write_mtx(const char *path, const titop_spmat *a) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  const size_t *cp, *ri;
+  const double *x;
+  size_t n, nnz;
+  titop_spmat_dims(a, &n, NULL, &nnz);
+  titop_spmat_get_csc(a, &cp, &ri, &x, NULL);
+  fprintf(f, "%%%%MatrixMarket matrix coordinate real general\n%zu %zu %zu\n", n, n, nnz);
+  for (size_t j = 0; j < n; j++)
+    for (size_t k = cp[j]; k < cp[j + 1]; k++) fprintf(f, "%zu %zu %.17g\n", ri[k] + 1, j + 1, x[k]);
+  fclose(f);
+}
+
+/* An FE body ("fem": K and M files reduced by Craig-Bampton, a rigid body on its tip port)
+ * on the bus: the simulator takes the same modal record as the LFT. */
+static void test_fem_body(void **state) {
+  (void)state;
+  char dir[] = "/tmp/titop_sim_fem_XXXXXX", kf[64], mf[64], text[2048];
+  assert_non_null(mkdtemp(dir));
+  double nodes[3 * 7];
+  size_t conn[2 * 6];
+  for (size_t i = 0; i <= 6; i++) {
+    nodes[3 * i] = 2.4 * (double)i / 6.0;
+    nodes[3 * i + 1] = nodes[3 * i + 2] = 0.0;
+  }
+  for (size_t e = 0; e < 6; e++) {
+    conn[2 * e] = e;
+    conn[2 * e + 1] = e + 1;
+  }
+  titop_fem_section sec = {7e10, 2.6e10, 2700.0, 1e-3, 2e-7, 3e-7, 4e-7, 0.0};
+  titop_fem_frame_spec fs = {7, nodes, 6, conn, NULL, NULL, 1, &sec, 0};
+  titop_spmat *k = NULL, *m = NULL;
+  assert_int_equal(titop_fem_frame_new(&fs, &k, &m), TITOP_OK);
+  snprintf(kf, sizeof kf, "%s/K.mtx", dir);
+  snprintf(mf, sizeof mf, "%s/M.mtx", dir);
+  write_mtx(kf, k);
+  write_mtx(mf, m);
+  titop_spmat_free(k);
+  titop_spmat_free(m);
+  snprintf(text, sizeof text,
+           "{\"titop\": 1, \"bodies\": [\n"
+           " {\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 300, \"inertia\": [120, 100, 90],\n"
+           "  \"ports\": {\"arm\": [0.6, 0, 0.1]}},\n"
+           " {\"name\": \"arm\", \"type\": \"fem\", \"parent\": \"bus\", \"port\": \"arm\",\n"
+           "  \"orientation\": {\"axis\": [0, 0, 1], \"angle\": 0.3}, \"ports\": {\"tip\": [2.4, 0, 0]},\n"
+           "  \"stiffness\": {\"file\": \"K.mtx\"}, \"mass\": {\"file\": \"M.mtx\"}, \"fem_modes\": 12, \"keep\": 8,\n"
+           "  \"damping\": 0.01, \"ties\": {\"P\": [{\"dof\": 1, \"position\": [0, 0, 0]}],\n"
+           "  \"tip\": [{\"dof\": 37, \"position\": [2.4, 0, 0]}]}},\n"
+           " {\"name\": \"tm\", \"type\": \"rigid\", \"parent\": \"arm\", \"port\": \"tip\", \"mass\": 2,\n"
+           "  \"inertia\": [0.01, 0.02, 0.02]}]}");
+  char origin[64];
+  snprintf(origin, sizeof origin, "%s/spec.json", dir);
+  titop_spec *spec = NULL;
+  if (titop_spec_read_string(text, strlen(text), origin, &spec) < 0) fail_msg("%s", titop_errmsg());
+  static const char *const ins[6] = {"bus.P.Fx", "bus.P.Fy", "bus.P.Fz", "bus.P.Mx", "bus.P.My", "bus.P.Mz"};
+  double wf, wg;
+  compare("fem", spec, 0, NULL, 1, NULL, 6, ins, 1e-3, &wf, &wg);
+  assert_true(wf < 1e-6);
+  assert_true(wg < 1e-5);
+  titop_spec_free(spec);
+  unlink(kf);
+  unlink(mf);
+  rmdir(dir);
+}
+
 /* The SPCM of data/spcm.json: 2 wings on SADMs, the HGA boom, the telescope on its isolator, 4
  * wheels on their isolators, the tank with 6 sloshing masses. */
 static void test_spcm_linearised_equals_lft(void **state) {
@@ -251,6 +321,7 @@ int main(void) {
       cmocka_unit_test(test_linearised_equals_lft),
       cmocka_unit_test(test_locked_and_driven_joint),
       cmocka_unit_test(test_body_on_flexible_port),
+      cmocka_unit_test(test_fem_body),
       cmocka_unit_test(test_spcm_linearised_equals_lft),
   };
   return cmocka_run_group_tests_name("sim.lft", tests, NULL, NULL);
