@@ -55,6 +55,11 @@ struct titop_fem_matset {
 /* Read the whole file into a NUL-terminated buffer (*size excludes the NUL). */
 titop_status titop__fem_slurp(const char *func, const char *path, char **buf, size_t *size);
 
+/* A reader of a one-matrix format (Matrix Market, Harwell-Boeing) on a buffer. */
+typedef titop_status (*titop__fem_mat_reader)(const char *func, const char *label, const void *data, size_t size,
+                                              titop_spmat **out);
+/* The matrix of the file `path` read by rd (the whole file in memory, then freed). */
+titop_status titop__fem_read_mat_file(const char *func, const char *path, titop__fem_mat_reader rd, titop_spmat **out);
 /* A reader of a multi-matrix format on a buffer: every matrix, or only the one named `only`. */
 typedef titop_status (*titop__fem_set_reader)(const char *func, const char *label, const void *data, size_t size,
                                               const char *only, titop_fem_matset **out);

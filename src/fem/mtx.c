@@ -141,11 +141,5 @@ titop_status titop_fem_read_mtx(const char *path, titop_spmat **out) {
   if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
   *out = NULL;
   if (!path) TITOP_FAIL(TITOP_E_NULL, "path is NULL");
-  char *buf = NULL;
-  size_t size = 0;
-  titop_status st = titop__fem_slurp(__func__, path, &buf, &size);
-  if (st < 0) return st;
-  st = read_mtx(__func__, path, buf, size, out);
-  free(buf);
-  return st;
+  return titop__fem_read_mat_file(__func__, path, read_mtx, out);
 }

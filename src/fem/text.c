@@ -212,6 +212,16 @@ int titop__fem_parse_ffmt(const char *s, size_t len, fem_ffmt *f) {
   return 1;
 }
 
+titop_status titop__fem_read_mat_file(const char *func, const char *path, titop__fem_mat_reader rd, titop_spmat **out) {
+  char *buf = NULL;
+  size_t size = 0;
+  titop_status st = titop__fem_slurp(func, path, &buf, &size);
+  if (st < 0) return st;
+  st = rd(func, path, buf, size, out);
+  free(buf);
+  return st;
+}
+
 titop_status titop__fem_read_set_file(const char *func, const char *path, titop__fem_set_reader rd, const char *only,
                                       titop_fem_matset **out) {
   char *buf = NULL;

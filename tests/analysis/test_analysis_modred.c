@@ -287,28 +287,8 @@ static void test_modal(void **state) {
   titop_mat_wrap(q, n, n, n, &qm);
   titop_la_qrp(&qm, jpvt, tau);
   titop_la_qr_q(&qm, n, tau);
-  double *a2 = calloc(n * n, sizeof *a2), *b = calloc(n * m, sizeof *b), *c = calloc(p * n, sizeof *c);
-  for (size_t j = 0; j < n; j++)
-    for (size_t i = 0; i < n; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++)
-        for (size_t l = 0; l < n; l++) s += q[k + i * n] * a[k + l * n] * q[l + j * n];
-      a2[i + j * n] = s;
-    }
-  for (size_t j = 0; j < m; j++)
-    for (size_t i = 0; i < n; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++) s += q[k + i * n] * b0[k + j * n];
-      b[i + j * n] = s;
-    }
-  for (size_t j = 0; j < n; j++)
-    for (size_t i = 0; i < p; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++) s += c0[i + k * p] * q[k + j * n];
-      c[i + j * p] = s;
-    }
-  titop_ss *g = NULL, *r = NULL, *r0 = NULL;
-  assert_int_equal(titop_ss_new(n, m, p, a2, b, c, d, &g), TITOP_OK);
+  titop_ss *g = tu_ss_rotated(n, m, p, q, a, b0, c0, d), *r = NULL, *r0 = NULL;
+  assert_non_null(g);
   assert_int_equal(titop_modred_modal(g, 0.0, 10.0, 1, &r), TITOP_OK);
   size_t nk = 0, nr;
   for (size_t k = 0; k < nm; k++) nk += wk[k] <= 10.0 ? 2 : 0;
@@ -365,9 +345,6 @@ static void test_modal(void **state) {
   free(c0);
   free(d);
   free(q);
-  free(a2);
-  free(b);
-  free(c);
   free(t);
 }
 

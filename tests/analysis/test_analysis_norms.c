@@ -228,7 +228,7 @@ static titop_ss *rand_sys(uint64_t seed, size_t n, size_t m, size_t p, double sh
 static titop_ss *flexible(uint64_t seed, size_t nm, double zeta, size_t m, size_t p) {
   size_t n = 2 * nm;
   double *a = calloc(n * n, sizeof *a), *b0 = tu_rand(seed, 2, n, m), *c0 = tu_rand(seed, 3, p, n);
-  double *q = rand_orth(seed, n), *a2 = calloc(n * n, sizeof *a2), *b = calloc(n * m, sizeof *b), *c = calloc(p * n, sizeof *c);
+  double *q = rand_orth(seed, n);
   for (size_t k = 0; k < nm; k++) {
     double w = pow(100.0, nm > 1 ? (double)k / (double)(nm - 1) : 0.0);
     size_t i = 2 * k;
@@ -236,34 +236,12 @@ static titop_ss *flexible(uint64_t seed, size_t nm, double zeta, size_t m, size_
     a[(i + 1) + i * n] = -w;
     a[(i + 1) + (i + 1) * n] = -2.0 * zeta * w;
   }
-  for (size_t j = 0; j < n; j++)
-    for (size_t i = 0; i < n; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++)
-        for (size_t l = 0; l < n; l++) s += q[k + i * n] * a[k + l * n] * q[l + j * n];
-      a2[i + j * n] = s;
-    }
-  for (size_t j = 0; j < m; j++)
-    for (size_t i = 0; i < n; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++) s += q[k + i * n] * b0[k + j * n];
-      b[i + j * n] = s;
-    }
-  for (size_t j = 0; j < n; j++)
-    for (size_t i = 0; i < p; i++) {
-      double s = 0.0;
-      for (size_t k = 0; k < n; k++) s += c0[i + k * p] * q[k + j * n];
-      c[i + j * p] = s;
-    }
-  titop_ss *g = NULL;
-  assert_int_equal(titop_ss_new(n, m, p, a2, b, c, NULL, &g), TITOP_OK);
+  titop_ss *g = tu_ss_rotated(n, m, p, q, a, b0, c0, NULL);
+  assert_non_null(g);
   free(a);
   free(b0);
   free(c0);
   free(q);
-  free(a2);
-  free(b);
-  free(c);
   return g;
 }
 

@@ -266,3 +266,35 @@ size_t tu_chan(const titop_lft *a, titop_chan kind, const char *name) {
   fprintf(stderr, "tu_chan: no %s channel named '%s'\n", kind == TITOP_CHAN_INPUT ? "input" : "output", name);
   abort();
 }
+
+titop_ss *tu_ss_rotated(size_t n, size_t m, size_t p, const double *q, const double *a, const double *b,
+                        const double *c, const double *d) {
+  double *a2 = calloc(n * n + 1, sizeof *a2), *b2 = calloc(n * m + 1, sizeof *b2), *c2 = calloc(p * n + 1, sizeof *c2);
+  titop_ss *g = NULL;
+  if (a2 && b2 && c2) {
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < n; i++) {
+        double s = 0.0;
+        for (size_t k = 0; k < n; k++)
+          for (size_t l = 0; l < n; l++) s += q[k + i * n] * a[k + l * n] * q[l + j * n];
+        a2[i + j * n] = s;
+      }
+    for (size_t j = 0; j < m; j++)
+      for (size_t i = 0; i < n; i++) {
+        double s = 0.0;
+        for (size_t k = 0; k < n; k++) s += q[k + i * n] * b[k + j * n];
+        b2[i + j * n] = s;
+      }
+    for (size_t j = 0; j < n; j++)
+      for (size_t i = 0; i < p; i++) {
+        double s = 0.0;
+        for (size_t k = 0; k < n; k++) s += c[i + k * p] * q[k + j * n];
+        c2[i + j * p] = s;
+      }
+    if (titop_ss_new(n, m, p, a2, b2, c2, d, &g) < 0) g = NULL;
+  }
+  free(a2);
+  free(b2);
+  free(c2);
+  return g;
+}

@@ -73,6 +73,11 @@ double tu_zrelerr(size_t n, const double complex *a, const double complex *b, do
 
 /* DC gain D - C A^-1 B (ny x nu, column-major) of a system with invertible A. 0 on success. */
 int tu_dc_gain(const titop_ss *g, double *out);
+
+/* The system (Q^T A Q, Q^T B, C Q, D) for an orthogonal n x n Q (column-major; d may be NULL):
+ * a state-space model in a random basis, the same transfer function. NULL on failure. */
+titop_ss *tu_ss_rotated(size_t n, size_t m, size_t p, const double *q, const double *a, const double *b,
+                        const double *c, const double *d);
 /* The 6 x 6 rigid mass matrix at P of a body of mass m, centre of mass c and inertia J about c,
  * written out with the parallel-axis theorem (titop.md 2.1, not through titop). */
 void tu_parallel_axis(double m, const double c[3], const double j[9], const double p[3], double d[36]);
