@@ -88,12 +88,12 @@ target_include_directories(titop_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/cli
 target_compile_options(titop_cli PRIVATE ${TITOP_WARN})
 target_link_libraries(titop_cli PRIVATE titop m)
 install(TARGETS titop_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# --png plots: the installed script (relative to the executable), else the source tree's
-file(RELATIVE_PATH TITOP_PLOT_SCRIPT_REL "${CMAKE_INSTALL_FULL_BINDIR}"
-  "${CMAKE_INSTALL_FULL_DATADIR}/titop/plot_sigma.py")
-target_compile_definitions(titop_cli PRIVATE TITOP_PLOT_SCRIPT_REL="${TITOP_PLOT_SCRIPT_REL}"
-  TITOP_PLOT_SCRIPT_SRC="${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_sigma.py")
-install(FILES scripts/plot_sigma.py DESTINATION ${CMAKE_INSTALL_DATADIR}/titop)
+# the Python helper scripts (--png plots, the mission report): the installed copies (relative
+# to the executable), else the source tree's
+file(RELATIVE_PATH TITOP_SCRIPT_DIR_REL "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/titop")
+target_compile_definitions(titop_cli PRIVATE TITOP_SCRIPT_DIR_REL="${TITOP_SCRIPT_DIR_REL}"
+  TITOP_SCRIPT_DIR_SRC="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+install(FILES scripts/plot_sigma.py scripts/mission_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/titop)
 
 # ---- install, CMake package, pkg-config -----------------------------------
 install(TARGETS titop titop_static EXPORT titopTargets

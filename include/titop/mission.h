@@ -14,13 +14,26 @@
  *   titop_mode_manager_new(S, ts, &M), titop_mode_manager_free(M)
  *   titop_mode_manager_step(M, t, att, los, &phase, &switched)
  *   titop_mode_manager_phase_start(M, i, &t0)
+ *   titop_mission_new(spec, sc, n, names, values, &M), titop_mission_free(M)   the mission runner
+ *   titop_mission_set_controller(M, path, args)      a user controller library for every phase
+ *   titop_mission_set_seed(M, seed)                  the noise seed
+ *   titop_mission_set_progress(M, fn, user)          progress reports during the run
+ *   titop_mission_run(M)                             the whole timeline, then the requirements
+ *   titop_mission_sim(M)                             the simulation (its histories)
+ *   titop_mission_history(M, &data, &nrow, &n)       the mission channels (names: titop_mission_channel)
+ *   titop_mission_nreqs(M), titop_mission_get_result(M, i, &r)   compliance of each requirement
+ *   titop_mission_get_design(M, &d)                  what the baseline laws know of the spacecraft
+ *   titop_mission_phase_time(M, i, &t0, &t1), titop_mission_science_time(M)
  */
 #ifndef TITOP_MISSION_H
 #define TITOP_MISSION_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "titop/scenario.h"
+#include "titop/sim.h"
+#include "titop/spec.h"
 #include "titop/status.h"
 
 #ifdef __cplusplus
@@ -59,6 +72,138 @@ TITOP_API titop_status titop_mode_manager_step(titop_mode_manager *mm, double t,
 /* titop_mode_manager_phase_start -- the start time of phase i (NAN when not reached yet).
  * Returns: TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (i out of range). */
 TITOP_API titop_status titop_mode_manager_phase_start(const titop_mode_manager *mm, size_t i, double *t0);
+
+
+/* ==== the mission runner (docs/mission.md sections 5-7) ====================================== */
+
+typedef struct titop_mission titop_mission;
+
+/* The channels the mission adds to the simulator's outputs (what every controller reads) and
+ * records (titop_mission_history), in this order. */
+enum {
+  TITOP_MISSION_QREF = 0,  /* 4: the guidance attitude q_ref (body -> inertial), scalar first */
+  TITOP_MISSION_WREF = 4,  /* 3: its rate, body frame, rad/s */
+  TITOP_MISSION_AREF = 7,  /* 3: its angular acceleration, rad/s^2 */
+  TITOP_MISSION_PHASE = 10, /* 1: the active phase index */
+  TITOP_MISSION_NREF = 11, /* channels handed to controllers */
+  TITOP_MISSION_ATT = 11,  /* 3: true attitude error of the LOS frame, rad (2 vec(q_ref^-1 (x) q)) */
+  TITOP_MISSION_LOS = 14,  /* 2: true line-of-sight error, rad (NaN when the spec has no LOS) */
+  TITOP_MISSION_MATT = 16, /* 3: the measured attitude error the mode manager judges */
+  TITOP_MISSION_MLOS = 19, /* 2: the measured LOS error (0 when not valid) */
+  TITOP_MISSION_MLOSV = 21, /* 1: 1 when a LOS sensor is in its field, else 0 */
+  TITOP_MISSION_NCHAN = 22
+};
+
+/* Compliance of one requirement after titop_mission_run. */
+typedef struct titop_mission_result {
+  const char *name;   /* the requirement (borrowed from the scenario) */
+  const char *label;  /* the index and its convention, e.g. "RPE[pooled]" (static) */
+  int evaluated;      /* 0: its window was not reached (the phase did not run long enough) */
+  int pass;           /* value <= bound */
+  double value, bound, margin; /* rad; margin = (bound - value) / bound */
+  double t0, t1;      /* the evaluation window, s of mission time */
+  size_t nsamples;    /* samples in the window */
+  size_t worst_axis;  /* the axis (0 x, 1 y, 2 z, 3 los) that gave the value */
+} titop_mission_result;
+
+/* What the baseline laws know of the spacecraft, measured on the simulator at rest
+ * (docs/mission.md section 5.3), body (root) frame. */
+#define TITOP_MISSION_MAXWHEEL 8
+#define TITOP_MISSION_MAXTHR 32
+typedef struct titop_mission_design {
+  double J[9];             /* composite inertia about the centre of mass, kg m^2, column-major */
+  size_t nwheels;          /* wheels: unit spin axes and rotor axial inertias (kg m^2) */
+  double wheel_axis[3 * TITOP_MISSION_MAXWHEEL], wheel_inertia[TITOP_MISSION_MAXWHEEL];
+  size_t nthrusters;       /* thrusters: torque about the centre of mass and force per newton */
+  double thr_torque[3 * TITOP_MISSION_MAXTHR], thr_force[3 * TITOP_MISSION_MAXTHR];
+  int has_los;             /* d(LOS)/d(theta) of a rigid rotation, 2 x 3 column-major */
+  double los_gain[6];
+} titop_mission_design;
+
+/* titop_mission_new -- the scenario's mission on the spacecraft of spec at parameter values.
+ * Purpose:   the simulation (titop_sim_new with every non-ideal effect of the spec), the mode
+ *            manager of the scenario, and the baseline controller of each phase designed for
+ *            this spacecraft: the phase's `controller` in the spec's simulation.controllers
+ *            (type "pid": bandwidth, damping, integrator_time, rolloff, notches, gains[0] the
+ *            FSM loop bandwidth), its sensors and actuators from the scenario.
+ * Arguments: spec [in] (not kept); sc [in] (borrowed: it must outlive the mission); n, names,
+ *            values [in] parameter values as titop_sim_new; out [out].
+ * Returns:   TITOP_OK; the errors of titop_sim_new; TITOP_E_UNKNOWN_NAME (a phase's controller
+ *            not in simulation.controllers, a sensor or actuator pattern that matches nothing);
+ *            TITOP_E_SPEC (a controller type other than "pid" or "library"; phases at different
+ *            rates; a controller rate that is not a whole number of steps; a phase without
+ *            an attitude or rate sensor); TITOP_E_NOMEM.
+ * Method:    docs/mission.md section 5 (the laws) and 5.3 (the design from the simulator).
+ * Cost:      one simulator build and O(nx + nu) evaluations of the dynamics for the design.
+ * Ownership: caller frees *out with titop_mission_free.
+ * Verified:  tests/mission/test_mission_run.c. */
+TITOP_API titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc, size_t n,
+                                         const char *const *names, const double *values, titop_mission **out);
+
+/* titop_mission_free -- release; NULL is a no-op. */
+TITOP_API void titop_mission_free(titop_mission *m);
+
+/* titop_mission_set_controller -- replace the baseline laws by a user controller library
+ *            (titop/controller.h) for the whole timeline.
+ * Purpose:   the library sees the simulator's outputs followed by the mission channels
+ *            "mission.qref0..3", "mission.wref_x/y/z", "mission.aref_x/y/z", "mission.phase"
+ *            (the guidance and the active phase), and writes any commands; it runs at its own
+ *            rate, which becomes the mission's (the mode manager's sample period).
+ * Returns:   TITOP_OK; the errors of titop_sim_plugin_new; TITOP_E_MISUSE (after a run).
+ * Verified:  tests/cli/test_cli_mission.py (examples/c/mission_controller.c). */
+TITOP_API titop_status titop_mission_set_controller(titop_mission *m, const char *path, const char *args);
+
+/* A progress report: the mission time reached and the timeline's length (s). */
+typedef void (*titop_mission_progress_fn)(void *user, double t, double duration);
+
+/* titop_mission_set_progress -- call fn about 100 times during titop_mission_run (fn NULL: none).
+ * Returns TITOP_OK; TITOP_E_NULL (m). */
+TITOP_API titop_status titop_mission_set_progress(titop_mission *m, titop_mission_progress_fn fn, void *user);
+
+/* titop_mission_set_seed -- the noise seed (titop_sim_set_seed). Returns TITOP_OK; TITOP_E_NULL. */
+TITOP_API titop_status titop_mission_set_seed(titop_mission *m, uint64_t seed);
+
+/* titop_mission_run -- fly the timeline and judge every requirement.
+ * Purpose:   from rest at the initial attitude, the guidance q_ref(t) = q(axis, theta_ref(t)) with
+ *            theta_ref = theta_f (1 - (1 + w t) e^{-w t}) (the scenario's slew); every controller
+ *            period the mode manager judges the measured errors and picks the phase, the phase's
+ *            controller commands its actuators (the others are held at 0); afterwards each
+ *            requirement's index is evaluated on the true errors over its window (titop_metrics_eval
+ *            with its interpretation and probability).
+ * Returns:   TITOP_OK (whether or not the requirements pass); the errors of titop_sim_run (the
+ *            histories so far kept); TITOP_E_MISUSE (run twice).
+ * Cost:      the simulation of the scenario's duration (docs/simulator.md 9.5 for its speed).
+ * Verified:  tests/mission/test_mission_run.c, tests/cli/test_cli_mission.py. */
+TITOP_API titop_status titop_mission_run(titop_mission *m);
+
+/* titop_mission_sim -- the mission's simulation (borrowed; its histories after the run). */
+TITOP_API titop_sim *titop_mission_sim(const titop_mission *m);
+
+/* titop_mission_channel -- the name of mission channel i (TITOP_MISSION_*), NULL out of range. */
+TITOP_API const char *titop_mission_channel(size_t i);
+
+/* titop_mission_history -- the mission channels at every controller call: row j of sample k at
+ *            data[j + nrow k], row 0 the time, rows 1.. the TITOP_MISSION_NCHAN channels.
+ * Ownership: borrowed, valid until titop_mission_free. Returns TITOP_OK; TITOP_E_NULL. */
+TITOP_API titop_status titop_mission_history(const titop_mission *m, const double **data, size_t *nrow,
+                                             size_t *nsamples);
+
+/* titop_mission_get_design -- the design data of the baseline laws.
+ * Returns TITOP_OK; TITOP_E_NULL. Verified: tests/mission/test_mission_run.c (closed forms). */
+TITOP_API titop_status titop_mission_get_design(const titop_mission *m, titop_mission_design *d);
+
+/* titop_mission_nreqs, titop_mission_get_result -- the compliance table after the run.
+ * Returns TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (i out of range); TITOP_E_MISUSE (not run). */
+TITOP_API size_t titop_mission_nreqs(const titop_mission *m);
+TITOP_API titop_status titop_mission_get_result(const titop_mission *m, size_t i, titop_mission_result *r);
+
+/* titop_mission_phase_time -- when phase i started and ended (NaN when not reached).
+ * Returns TITOP_OK; TITOP_E_NULL; TITOP_E_ARG. */
+TITOP_API titop_status titop_mission_phase_time(const titop_mission *m, size_t i, double *t0, double *t1);
+
+/* titop_mission_science_time -- the science time: the last phase's duration after the latest
+ *            start of its requirements' windows when every requirement passes, else 0 (s). NaN for NULL. */
+TITOP_API double titop_mission_science_time(const titop_mission *m);
 
 #ifdef __cplusplus
 }

@@ -30,6 +30,7 @@
  *   titop_sim_deriv(S, t, x, u, dx)                       dx = f(t, x, u)
  *   titop_sim_outputs(S, t, x, y)                         y = g(t, x)
  *   titop_sim_invariants(S, t, x, inv)                    kinetic, potential energy, H, P
+ *   titop_sim_mass_properties(S, &m, G, J)                composite mass, centre of mass, inertia
  *   titop_sim_run(S, duration)                            integrate, record
  *   titop_sim_history(S, series, &data, &nrow, &nsamp)    recorded time histories
  *   titop_sim_linearize(S, &G)                            central-difference Jacobian at the state
@@ -182,6 +183,19 @@ TITOP_API titop_status titop_sim_outputs(titop_sim *sim, double t, const double 
  * Returns:   TITOP_OK; TITOP_E_NULL.
  * Verified:  tests/sim/test_sim_conservation.c. */
 TITOP_API titop_status titop_sim_invariants(titop_sim *sim, double t, const double *x, double inv[8]);
+
+/* titop_sim_mass_properties -- the spacecraft's composite mass properties at the current state.
+ * Purpose:   m = sum m_i, the centre of mass G and the inertia J_G = sum (J_i + m_i [d_i x]^T [d_i x])
+ *            about it, in the root frame (G from the root's origin P): what an attitude controller is
+ *            designed with (the mission's baseline controllers, docs/mission.md section 5).
+ * Arguments: mass [out] kg; G [out] 3, m; J [out] 9 column-major, kg m^2 (NULL outputs skipped).
+ * Method:    the links' spatial inertias at the current configuration (joints, modal and rotor
+ *            coordinates), moved to the inertial frame and summed (Huygens-Steiner), then rotated by
+ *            the root's attitude A: G = A^T (G_N - r), J = A^T J_N A.
+ * Returns:   TITOP_OK; TITOP_E_NULL (sim).
+ * Cost:      O(N) in the number of links.
+ * Verified:  tests/mission/test_mission_run.c (a bus with four wheels: the closed-form Huygens-Steiner sums). */
+TITOP_API titop_status titop_sim_mass_properties(titop_sim *sim, double *mass, double G[3], double J[9]);
 
 /* titop_sim_run -- integrate for `duration` s from the current state, calling the controller at
  *            its rate and recording the histories; the state and time advance.

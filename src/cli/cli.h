@@ -36,6 +36,7 @@ int cmd_reduce(int argc, char **argv);  /* cmd_analysis.c */
 int cmd_mu(int argc, char **argv);      /* cmd_analysis.c */
 int cmd_sim(int argc, char **argv);       /* cmd_sim.c */
 int cmd_linearize(int argc, char **argv); /* cmd_sim.c */
+int cmd_mission(int argc, char **argv);   /* cmd_mission.c */
 
 /* ---- models (cli_model.c) ----------------------------------------------------------- */
 
@@ -96,6 +97,10 @@ void cli_afile_abort(cli_afile *af);
  * logarithmic frequency axis. CLI_OK or CLI_BAD_INPUT (message printed). */
 int cli_plot(const char *verb, const char *csv, const char *png, const char *title, const char *ylabel, int xlog,
              int db);
+
+/* cli_report -- draw the mission report of DIR (results.json, mission.mat, run.mat) with
+ * scripts/mission_report.py ($TITOP_REPORT_SCRIPT overrides): PNG plots, report.md, index.html. */
+int cli_report(const char *verb, const char *dir);
 
 /* Report a library failure: "titop <verb>: <message>" on stderr; returns CLI_BAD_INPUT. */
 int cli_fail(const char *verb, titop_status st);

@@ -1,5 +1,5 @@
 /* cli_file.c -- the command's own output files: atomic text files (CSV) and PNG plots drawn by
- * /usr/bin/python3 with scripts/plot_sigma.py.
+ * /usr/bin/python3 with scripts/plot_sigma.py, and the mission report (scripts/mission_report.py).
  *
  * The atomic files follow DESIGN section 3 ("Output files are written to a temporary name and
  * renamed on success") with the rules of the library's writers (docs/io.md section 4
@@ -29,11 +29,12 @@ extern char **environ;
 
 /* Algorithmic constants */
 #define PYTHON "/usr/bin/python3" /* the plotting interpreter: Debian's, where python3-matplotlib installs */
-enum { PLOT_NO_MATPLOTLIB = 3 };  /* exit status of plot_sigma.py when matplotlib cannot be imported */
+enum { PLOT_NO_MATPLOTLIB = 3 };  /* exit status of the scripts when matplotlib cannot be imported */
 
 static char *dup_str(const char *s);
 static int afile_fail(const char *verb, cli_afile *af, const char *what, int err);
-static const char *plot_script(char *buf, size_t n);
+static const char *find_script(const char *name, const char *env, char *buf, size_t n);
+static int run_python(const char *verb, const char *what, char **argv);
 
 /* ---- helpers ------------------------------------------------------------- */
 
@@ -52,21 +53,22 @@ static int afile_fail(const char *verb, cli_afile *af, const char *what, int err
   return CLI_BAD_INPUT;
 }
 
-/* The plotting script: $TITOP_PLOT_SCRIPT; else the installed copy next to the executable
- * (<bindir>/TITOP_PLOT_SCRIPT_REL); else the source tree's (TITOP_PLOT_SCRIPT_SRC, CMake). */
-static const char *plot_script(char *buf, size_t n) {
-  const char *env = getenv("TITOP_PLOT_SCRIPT");
-  if (env && env[0]) return env;
+/* A helper script: $<env> when set; else the installed copy next to the executable
+ * (<bindir>/TITOP_SCRIPT_DIR_REL/<name>); else the source tree's (TITOP_SCRIPT_DIR_SRC, CMake). */
+static const char *find_script(const char *name, const char *env, char *buf, size_t n) {
+  const char *e = getenv(env);
+  if (e && e[0]) return e;
   ssize_t k = readlink("/proc/self/exe", buf, n - 1);
   if (k > 0 && (size_t)k < n - 1) {
     buf[k] = '\0';
     char *slash = strrchr(buf, '/');
-    if (slash && (size_t)(slash - buf) + 1 + strlen(TITOP_PLOT_SCRIPT_REL) < n) {
-      strcpy(slash + 1, TITOP_PLOT_SCRIPT_REL);
+    if (slash && (size_t)(slash - buf) + 3 + strlen(TITOP_SCRIPT_DIR_REL) + strlen(name) < n) {
+      sprintf(slash + 1, "%s/%s", TITOP_SCRIPT_DIR_REL, name);
       if (access(buf, R_OK) == 0) return buf;
     }
   }
-  return TITOP_PLOT_SCRIPT_SRC;
+  snprintf(buf, n, "%s/%s", TITOP_SCRIPT_DIR_SRC, name);
+  return buf;
 }
 
 /* ---- atomic files -------------------------------------------------------- */
@@ -151,40 +153,53 @@ void cli_afile_abort(cli_afile *af) {
 
 /* ---- plots (scripts/plot_sigma.py) ---------------------------------------- */
 
-int cli_plot(const char *verb, const char *csv, const char *png, const char *title, const char *ylabel, int xlog,
-             int db) {
-  char buf[PATH_MAX];
-  const char *script = plot_script(buf, sizeof buf);
+/* Run /usr/bin/python3 with argv (argv[1] the script); what: the option or step for messages. */
+static int run_python(const char *verb, const char *what, char **argv) {
+  const char *script = argv[1];
   if (access(script, R_OK) != 0) {
-    fprintf(stderr, "titop %s: --png: the plotting script %s is missing (set TITOP_PLOT_SCRIPT)\n", verb, script);
+    fprintf(stderr, "titop %s: %s: the script %s is missing\n", verb, what, script);
     return CLI_BAD_INPUT;
   }
-  char *argv[] = {(char *)PYTHON, (char *)script,     (char *)csv,           (char *)png,
-                  "--title",      (char *)title,      "--ylabel",            (char *)ylabel,
-                  xlog ? "--xlog" : "--xlin",         db ? "--db" : "--lin", NULL};
   fflush(stdout);
   fflush(stderr);
   pid_t pid;
   int err = posix_spawn(&pid, PYTHON, NULL, NULL, argv, environ);
   if (err != 0) {
-    fprintf(stderr, "titop %s: --png: cannot run %s: %s (python3-matplotlib draws the plots)\n", verb, PYTHON,
+    fprintf(stderr, "titop %s: %s: cannot run %s: %s (python3-matplotlib draws the plots)\n", verb, what, PYTHON,
             strerror(err));
     return CLI_BAD_INPUT;
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
     if (errno != EINTR) {
-      fprintf(stderr, "titop %s: --png: waiting for %s: %s\n", verb, PYTHON, strerror(errno));
+      fprintf(stderr, "titop %s: %s: waiting for %s: %s\n", verb, what, PYTHON, strerror(errno));
       return CLI_BAD_INPUT;
     }
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return CLI_OK;
   if (WIFEXITED(status) && WEXITSTATUS(status) == PLOT_NO_MATPLOTLIB)
-    fprintf(stderr, "titop %s: --png: matplotlib is not available to %s (Debian: apt-get install python3-matplotlib)\n",
-            verb, PYTHON);
+    fprintf(stderr, "titop %s: %s: matplotlib is not available to %s (Debian: apt-get install python3-matplotlib)\n",
+            verb, what, PYTHON);
   else if (WIFEXITED(status))
-    fprintf(stderr, "titop %s: --png: %s failed (exit %d)\n", verb, script, WEXITSTATUS(status));
+    fprintf(stderr, "titop %s: %s: %s failed (exit %d)\n", verb, what, script, WEXITSTATUS(status));
   else
-    fprintf(stderr, "titop %s: --png: %s was killed by signal %d\n", verb, PYTHON,
+    fprintf(stderr, "titop %s: %s: %s was killed by signal %d\n", verb, what, PYTHON,
             WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return CLI_BAD_INPUT;
+}
+
+int cli_plot(const char *verb, const char *csv, const char *png, const char *title, const char *ylabel, int xlog,
+             int db) {
+  char buf[PATH_MAX];
+  const char *script = find_script("plot_sigma.py", "TITOP_PLOT_SCRIPT", buf, sizeof buf);
+  char *argv[] = {(char *)PYTHON, (char *)script,     (char *)csv,           (char *)png,
+                  "--title",      (char *)title,      "--ylabel",            (char *)ylabel,
+                  xlog ? "--xlog" : "--xlin",         db ? "--db" : "--lin", NULL};
+  return run_python(verb, "--png", argv);
+}
+
+int cli_report(const char *verb, const char *dir) {
+  char buf[PATH_MAX];
+  const char *script = find_script("mission_report.py", "TITOP_REPORT_SCRIPT", buf, sizeof buf);
+  char *argv[] = {(char *)PYTHON, (char *)script, (char *)dir, NULL};
+  return run_python(verb, "report", argv);
 }

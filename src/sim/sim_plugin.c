@@ -18,6 +18,7 @@
 #include "titop/controller.h"
 #include "sim_internal.h"
 #include "titop/sim.h"
+#include "sim_plugin.h"
 
 struct titop_sim_plugin {
   void *dl;
@@ -33,32 +34,29 @@ struct titop_sim_plugin {
   const char **onames, **inames; /* the simulator's names handed to init */
 };
 
-static titop_status map_names(const titop_sim *sim, titop_chan kind, size_t n, const char *const *names,
-                              size_t total, const char *what, const char *label, size_t *idx);
 static titop_status trampoline(void *user, double t, size_t ny, const double *y, size_t nu, double *u);
 
-/* Index of each controller name among the simulator's (n = 0: all, in order). */
-static titop_status map_names(const titop_sim *sim, titop_chan kind, size_t n, const char *const *names,
-                              size_t total, const char *what, const char *label, size_t *idx) {
+/* Index of each controller name among the host's (n = 0: all, in order). */
+static titop_status map_names(size_t n, const char *const *names, size_t total, const char *const *host,
+                              const char *what, const char *label, size_t *idx) {
   if (n == 0) {
     for (size_t i = 0; i < total; i++) idx[i] = i;
     return TITOP_OK;
   }
   for (size_t i = 0; i < n; i++) {
     if (!names[i]) return titop__err_set(TITOP_E_NULL, "titop_sim_plugin_new", "%s: %s[%zu] is NULL", label, what, i);
-    if (titop_sim_find(sim, kind, names[i], &idx[i]) < 0)
+    size_t j = 0;
+    while (j < total && strcmp(host[j], names[i]) != 0) j++;
+    if (j == total)
       return titop__err_set(TITOP_E_UNKNOWN_NAME, "titop_sim_plugin_new",
                             "%s: %s[%zu] '%s' is not a%s of the simulation", label, what, i, names[i],
-                            kind == TITOP_CHAN_OUTPUT ? "n output" : " command");
+                            what[0] == 's' ? "n output" : " command");
+    idx[i] = j;
   }
   return TITOP_OK;
 }
 
-/* The titop_sim_controller_fn: gather, call the library's step, check, scatter. */
-static titop_status trampoline(void *user, double t, size_t ny, const double *y, size_t nu, double *u) {
-  titop_sim_plugin *p = user;
-  (void)ny;
-  (void)nu;
+titop_status titop__plugin_call(titop_sim_plugin *p, double t, const double *y, double *u) {
   for (size_t i = 0; i < p->ny; i++) p->yb[i] = y[p->yi[i]];
   for (size_t i = 0; i < p->nu; i++) p->ub[i] = u[p->ui[i]];
   p->desc.message[0] = '\0';
@@ -73,6 +71,13 @@ static titop_status trampoline(void *user, double t, size_t ny, const double *y,
                             p->ub[i], p->inames[p->ui[i]], t);
   for (size_t i = 0; i < p->nu; i++) u[p->ui[i]] = p->ub[i];
   return TITOP_OK;
+}
+
+/* The titop_sim_controller_fn of a plugin installed by titop_sim_plugin_new. */
+static titop_status trampoline(void *user, double t, size_t ny, const double *y, size_t nu, double *u) {
+  (void)ny;
+  (void)nu;
+  return titop__plugin_call(user, t, y, u);
 }
 
 /* ---- exported ------------------------------------------------------------------------------ */
@@ -93,21 +98,17 @@ void titop_sim_plugin_free(titop_sim_plugin *p) {
   free(p);
 }
 
-titop_status titop_sim_plugin_new(titop_sim *sim, const char *path, const char *args, titop_sim_plugin **out) {
-  TITOP_ENTER();
-  if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
-  *out = NULL;
-  if (!sim || !path) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", sim ? "path" : "sim");
-  if (!path[0]) TITOP_FAIL(TITOP_E_ARG, "path is empty");
+titop_status titop__plugin_open(const char *path, const char *args, double step, size_t nout,
+                                const char *const *onames, size_t nin, const char *const *inames,
+                                titop_sim_plugin **out) {
   titop_status st = TITOP_OK;
   titop_sim_plugin *p = NULL;
-  size_t nx, nin, nout;
   const char *slash = strrchr(path, '/');
   titop_controller_init_fn init = NULL;
   void *sym = NULL;
   titop_controller_desc *d = NULL;
   int rc = 0;
-  TITOP_TRY(titop_sim_dims(sim, &nx, &nin, &nout));
+  *out = NULL;
   TITOP_TRY(titop__calloc(1, sizeof *p, &p));
   TITOP_TRY(titop__strdup(path, &p->path));
   TITOP_TRY(titop__strdup(args ? args : "", &p->args));
@@ -128,16 +129,16 @@ titop_status titop_sim_plugin_new(titop_sim *sim, const char *path, const char *
   if (!init || !p->step)
     TITOP_GOTO(TITOP_E_SPEC, "%s: the controller does not export %s (titop/controller.h)", path,
                !init ? "titop_controller_init" : "titop_controller_step");
-  /* the host fields */
+  /* the host fields (the name arrays are copied: the host's may not outlive the call) */
   TITOP_TRY(titop__calloc(nout ? nout : 1, sizeof *p->onames, &p->onames));
   TITOP_TRY(titop__calloc(nin ? nin : 1, sizeof *p->inames, &p->inames));
-  for (size_t i = 0; i < nout; i++) p->onames[i] = titop_sim_get_name(sim, TITOP_CHAN_OUTPUT, i);
-  for (size_t i = 0; i < nin; i++) p->inames[i] = titop_sim_get_name(sim, TITOP_CHAN_INPUT, i);
+  for (size_t i = 0; i < nout; i++) p->onames[i] = onames[i];
+  for (size_t i = 0; i < nin; i++) p->inames[i] = inames[i];
   d = &p->desc;
   d->size = sizeof *d;
   d->abi_version = TITOP_CONTROLLER_ABI_VERSION;
   d->args = p->args;
-  d->step = sim->step;
+  d->step = step;
   d->n_outputs = nout;
   d->output_names = p->onames;
   d->n_inputs = nin;
@@ -160,12 +161,37 @@ titop_status titop_sim_plugin_new(titop_sim *sim, const char *path, const char *
   TITOP_TRY(titop__calloc(p->nu ? p->nu : 1, sizeof *p->ui, &p->ui));
   TITOP_TRY(titop__calloc(p->ny ? p->ny : 1, sizeof *p->yb, &p->yb));
   TITOP_TRY(titop__calloc(p->nu ? p->nu : 1, sizeof *p->ub, &p->ub));
-  TITOP_TRY(map_names(sim, TITOP_CHAN_OUTPUT, d->ny, d->sensors, nout, "sensors", p->label, p->yi));
-  TITOP_TRY(map_names(sim, TITOP_CHAN_INPUT, d->nu, d->actuators, nin, "actuators", p->label, p->ui));
-  TITOP_TRY(titop_sim_set_controller(sim, trampoline, p, d->rate));
+  TITOP_TRY(map_names(d->ny, d->sensors, nout, p->onames, "sensors", p->label, p->yi));
+  TITOP_TRY(map_names(d->nu, d->actuators, nin, p->inames, "actuators", p->label, p->ui));
   *out = p;
   p = NULL;
 done:
+  titop_sim_plugin_free(p);
+  return st;
+}
+
+titop_status titop_sim_plugin_new(titop_sim *sim, const char *path, const char *args, titop_sim_plugin **out) {
+  TITOP_ENTER();
+  if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
+  *out = NULL;
+  if (!sim || !path) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", sim ? "path" : "sim");
+  if (!path[0]) TITOP_FAIL(TITOP_E_ARG, "path is empty");
+  titop_status st = TITOP_OK;
+  titop_sim_plugin *p = NULL;
+  size_t nx, nin, nout;
+  const char **on = NULL, **in = NULL;
+  TITOP_TRY(titop_sim_dims(sim, &nx, &nin, &nout));
+  TITOP_TRY(titop__calloc(nout ? nout : 1, sizeof *on, &on));
+  TITOP_TRY(titop__calloc(nin ? nin : 1, sizeof *in, &in));
+  for (size_t i = 0; i < nout; i++) on[i] = titop_sim_get_name(sim, TITOP_CHAN_OUTPUT, i);
+  for (size_t i = 0; i < nin; i++) in[i] = titop_sim_get_name(sim, TITOP_CHAN_INPUT, i);
+  TITOP_TRY(titop__plugin_open(path, args, sim->step, nout, on, nin, in, &p));
+  TITOP_TRY(titop_sim_set_controller(sim, trampoline, p, p->desc.rate));
+  *out = p;
+  p = NULL;
+done:
+  free(on);
+  free(in);
   titop_sim_plugin_free(p);
   return st;
 }

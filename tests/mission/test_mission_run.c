@@ -1,0 +1,313 @@
+/* test_mission_run.c -- the mission runner and its baseline laws against closed forms (issue 9,
+ * "What must be shown" 3 and 6; docs/mission.md sections 5-6).
+ *
+ * The spacecraft: a rigid bus (500 kg, J = diag(300, 250, 200) kg m^2) with four wheels in a
+ * pyramid (azimuths 45 + 90 k deg, tilt beta = atan(sqrt 2) from +z, rotors 0.05 kg m^2 axial, at
+ * rest), twelve ideal thrusters in six couples, an ideal star tracker mounted 0.5 rad about y and
+ * an ideal gyro. Oracles:
+ *  1. design: the wheel axes and rotor inertias the mission measures equal the spec's; the
+ *     thruster torques equal r x d about the composite centre of mass (the closed-form sums);
+ *     the composite inertia equals J + the wheels' parallel-axis terms.
+ *  2. closed loop, thrusters: a step of the reference (omega = 0: q_ref jumps to theta_0 about x)
+ *     under the PD law: the error history equals the exact zero-order-hold recursion of the
+ *     rigid body, theta'' = T / J_eff, T_k = -J_xx (w_c^2 2 sin(d_k / 2) + 2 zeta w_c w_k), with
+ *     J_eff = J_xx - 2 I_a sin^2(beta) (the free rotors do not turn with the bus about their axes).
+ *  3. the same with the wheels and an integrator (T_k adds -J_xx w_c^2 / T_i sum_j e_j ts).
+ *  4. the hand-over time and a requirement's value: the APE p-quantile over its window equals
+ *     the order statistic of |att.x| computed here from the history.
+ *  5. bad input: each error names its culprit. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "testutil.h"
+#include "titop/mission.h"
+#include "titop/titop.h"
+
+#define IA 0.05     /* rotor axial inertia */
+#define PI 3.14159265358979323846
+#define MW 5.0      /* wheel mass */
+#define TS 0.1      /* controller period */
+#define THETA0 1e-3 /* the reference step, rad */
+
+static const double JB[3] = {300.0, 250.0, 200.0};
+static const double THR[12][6] = {
+    {-1.0, 1.1, 0, 1, 0, 0},   {-1.0, -1.1, 0, 1, 0, 0},  {1.0, 1.1, 0, -1, 0, 0},  {1.0, -1.1, 0, -1, 0, 0},
+    {0, -1.1, 1.4, 0, 1, 0},   {0, -1.1, -1.4, 0, 1, 0},  {0, 1.1, 1.4, 0, -1, 0},  {0, 1.1, -1.4, 0, -1, 0},
+    {1.0, 0, -1.4, 0, 0, 1},   {-1.0, 0, -1.4, 0, 0, 1},  {1.0, 0, 1.4, 0, 0, -1},  {-1.0, 0, 1.4, 0, 0, -1}};
+
+static double beta(void) { return atan(sqrt(2.0)); }
+static void wheel_axis(int k, double a[3]) {
+  double az = (45.0 + 90.0 * k) * PI / 180.0, b = beta();
+  a[0] = sin(b) * cos(az), a[1] = sin(b) * sin(az), a[2] = cos(b);
+}
+static void wheel_pos(int k, double p[3]) {
+  double az = (45.0 + 90.0 * k) * PI / 180.0;
+  p[0] = 0.4 * cos(az), p[1] = 0.4 * sin(az), p[2] = 0.1;
+}
+
+static char *spec_text(const char *ctl) {
+  static char buf[16384];
+  char *p = buf;
+  p += sprintf(p, "{\"titop\": 1, \"bodies\": [\n {\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 500, "
+                  "\"inertia\": [300, 250, 200], \"ports\": {");
+  for (int k = 0; k < 4; k++) {
+    double r[3];
+    wheel_pos(k, r);
+    p += sprintf(p, "%s\"w%d\": [%.17g, %.17g, %.17g]", k ? ", " : "", k + 1, r[0], r[1], r[2]);
+  }
+  p += sprintf(p, "}}");
+  for (int k = 0; k < 4; k++) {
+    double a[3];
+    wheel_axis(k, a);
+    p += sprintf(p, ",\n {\"name\": \"rw%d\", \"type\": \"wheel\", \"parent\": \"bus\", \"port\": \"w%d\", "
+                    "\"axis\": [%.17g, %.17g, %.17g], \"mass\": 5, \"axial_inertia\": 0.05, \"transverse_inertia\": 0.03, "
+                    "\"speed\": 0}", k + 1, k + 1, a[0], a[1], a[2]);
+  }
+  p += sprintf(p, "],\n \"sensors\": [{\"name\": \"STR\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": "
+                  "[0, 0, 0.5], \"orientation\": {\"axis\": [0, 1, 0], \"angle\": 0.5}},\n"
+                  "  {\"name\": \"GYR\", \"type\": \"gyro\", \"body\": \"bus\", \"position\": [0, 0, 0]}],\n"
+                  " \"thrusters\": [");
+  for (int j = 0; j < 12; j++)
+    p += sprintf(p, "%s{\"name\": \"THR%d\", \"body\": \"bus\", \"position\": [%g, %g, %g], \"direction\": [%g, %g, %g]}",
+                 j ? ", " : "", j + 1, THR[j][0], THR[j][1], THR[j][2], THR[j][3], THR[j][4], THR[j][5]);
+  p += sprintf(p, "],\n \"simulation\": {\"step\": 0.01, \"controllers\": {%s}}}\n", ctl);
+  return buf;
+}
+
+static const char *CTL_DEFAULT =
+    "\"thr\": {\"type\": \"pid\", \"rate\": 10, \"bandwidth\": 0.2, \"damping\": 0.7},"
+    "\"rw\": {\"type\": \"pid\", \"rate\": 10, \"bandwidth\": 0.3, \"damping\": 0.8, \"integrator_time\": 40}";
+
+/* A scenario: phases "a" (controller ca, actuators aa) until t_switch, then "b"; APE of att x. */
+static char *scenario_text(const char *ca, const char *aa, const char *cb, const char *ab, double tsw, double dur,
+                           double angle, const char *sensors) {
+  static char buf[4096];
+  snprintf(buf, sizeof buf,
+           "{\"titop_scenario\": 1, \"duration\": %g, \"slew\": {\"axis\": [1, 0, 0], \"angle\": %.17g, \"omega\": 0},\n"
+           " \"phases\": [{\"name\": \"a\", \"controller\": \"%s\", \"sensors\": [%s], \"actuators\": [\"%s\"],"
+           " \"min_duration\": %g, \"max_duration\": %g},\n"
+           "  {\"name\": \"b\", \"controller\": \"%s\", \"sensors\": [%s], \"actuators\": [\"%s\"]}],\n"
+           " \"requirements\": [{\"name\": \"R\", \"phase\": \"b\", \"index\": \"APE\", \"signal\": \"attitude\","
+           " \"axes\": [\"x\"], \"bound\": 1e-3, \"probability\": 0.9, \"start\": 1}]}\n",
+           dur, angle, ca, sensors, aa, tsw, tsw, cb, sensors, ab);
+  return buf;
+}
+
+typedef struct fixture {
+  titop_spec *spec;
+  titop_scenario *sc;
+  titop_mission *m;
+} fixture;
+
+static titop_status make(fixture *f, const char *ctl, const char *scen) {
+  memset(f, 0, sizeof *f);
+  const char *s = spec_text(ctl);
+  titop_status st = titop_spec_read_string(s, strlen(s), "rigid.json", &f->spec);
+  if (st < 0) return st;
+  if ((st = titop_scenario_read_string(scen, strlen(scen), "scenario.json", &f->sc)) < 0) return st;
+  return titop_mission_new(f->spec, f->sc, 0, NULL, NULL, &f->m);
+}
+
+static void release(fixture *f) {
+  titop_mission_free(f->m);
+  titop_scenario_free(f->sc);
+  titop_spec_free(f->spec);
+}
+
+static void test_design(void **state) {
+  (void)state;
+  fixture f;
+  if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, "\"STR\", \"GYR\"")) < 0)
+    fail_msg("%s", titop_errmsg());
+  titop_mission_design d;
+  assert_int_equal(titop_mission_get_design(f.m, &d), TITOP_OK);
+  assert_int_equal(d.nwheels, 4);
+  assert_int_equal(d.nthrusters, 12);
+  double err = 0.0, G[3] = {0, 0, 0}, M = 500.0 + 4 * MW;
+  for (int k = 0; k < 4; k++) {
+    double a[3], r[3];
+    wheel_axis(k, a);
+    wheel_pos(k, r);
+    for (int c = 0; c < 3; c++) err = fmax(err, fabs(d.wheel_axis[3 * k + c] - a[c]));
+    err = fmax(err, fabs(d.wheel_inertia[k] - IA) / IA);
+    for (int c = 0; c < 3; c++) G[c] += MW * r[c] / M;
+  }
+  /* J about G: the bus (its centre at the origin) and each wheel (a point mass with its rotor and
+   * transverse inertias I_t (1 - a a^T) + I_a a a^T) moved by Huygens-Steiner */
+  double J[9] = {0};
+  for (int c = 0; c < 3; c++) J[c + 3 * c] = JB[c] + 500.0 * (G[0] * G[0] + G[1] * G[1] + G[2] * G[2] - G[c] * G[c]);
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++)
+      if (i != j) J[i + 3 * j] = -500.0 * G[i] * G[j];
+  for (int k = 0; k < 4; k++) {
+    double a[3], r[3], dd[3];
+    wheel_axis(k, a);
+    wheel_pos(k, r);
+    for (int c = 0; c < 3; c++) dd[c] = r[c] - G[c];
+    double d2 = dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2];
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++)
+        J[i + 3 * j] += 0.03 * ((i == j) - a[i] * a[j]) + IA * a[i] * a[j] + MW * (d2 * (i == j) - dd[i] * dd[j]);
+  }
+  double jerr = 0.0;
+  for (int i = 0; i < 9; i++) jerr = fmax(jerr, fabs(d.J[i] - J[i]) / 300.0);
+  double terr = 0.0;
+  for (int j = 0; j < 12; j++) {
+    double r[3] = {THR[j][0] - G[0], THR[j][1] - G[1], THR[j][2] - G[2]}, *e = (double *)THR[j] + 3;
+    double t[3] = {r[1] * e[2] - r[2] * e[1], r[2] * e[0] - r[0] * e[2], r[0] * e[1] - r[1] * e[0]};
+    for (int c = 0; c < 3; c++) {
+      terr = fmax(terr, fabs(d.thr_torque[3 * j + c] - t[c]));
+      terr = fmax(terr, fabs(d.thr_force[3 * j + c] - e[c]));
+    }
+  }
+  printf("design vs closed form: wheel axes and inertias %.2e, J %.2e (of J_xx), thruster torques and forces %.2e\n",
+         err, jerr, terr);
+  assert_true(err < 1e-12);
+  assert_true(jerr < 1e-12);
+  assert_true(terr < 1e-12);
+  assert_int_equal(d.has_los, 0);
+  release(&f);
+}
+
+/* The true attitude error x of the mission history against the exact ZOH recursion. */
+static double step_error(const titop_mission *m, double wc, double zeta, double ti, double t_to, double *peak) {
+  const double *h;
+  size_t nrow, n;
+  assert_int_equal(titop_mission_history(m, &h, &nrow, &n), TITOP_OK);
+  double b = beta(), jxx = 0.0, jeff;
+  titop_mission_design d;
+  titop_mission_get_design(m, &d);
+  jxx = d.J[0];
+  jeff = jxx - 2.0 * IA * sin(b) * sin(b);
+  double del = -THETA0, w = 0.0, integ = 0.0, err = 0.0;
+  *peak = 0.0;
+  for (size_t k = 0; k < n; k++) {
+    double e = 2.0 * sin(0.5 * del);
+    double got = h[1 + TITOP_MISSION_ATT + nrow * k];
+    if (h[nrow * k] > t_to + 1e-9) break; /* phase "a" only */
+    err = fmax(err, fabs(got - e));
+    *peak = fmax(*peak, fabs(e));
+    if (ti > 0.0) integ += e * TS;
+    double T = -jxx * (wc * wc * e + 2.0 * zeta * wc * w + (ti > 0.0 ? wc * wc / ti * integ : 0.0));
+    del += w * TS + 0.5 * T / jeff * TS * TS;
+    w += T / jeff * TS;
+  }
+  return err;
+}
+
+static void test_step_thrusters(void **state) {
+  (void)state;
+  fixture f;
+  /* one phase in effect: "a" lasts the whole run */
+  if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 30, 32, THETA0, "\"STR\", \"GYR\"")) < 0)
+    fail_msg("%s", titop_errmsg());
+  assert_int_equal(titop_mission_run(f.m), TITOP_OK);
+  double peak, err = step_error(f.m, 0.2, 0.7, 0.0, 30.0, &peak);
+  printf("thruster PD step of %.0e rad over 30 s: error history vs the exact ZOH recursion %.2e of the step\n", THETA0,
+         err / THETA0);
+  assert_true(err < 1e-9 * THETA0);
+  release(&f);
+}
+
+static void test_step_wheels(void **state) {
+  (void)state;
+  fixture f;
+  if (make(&f, CTL_DEFAULT, scenario_text("rw", "rw?.Tm", "thr", "THR*", 40, 42, THETA0, "\"STR\", \"GYR\"")) < 0)
+    fail_msg("%s", titop_errmsg());
+  assert_int_equal(titop_mission_run(f.m), TITOP_OK);
+  double peak, err = step_error(f.m, 0.3, 0.8, 40.0, 40.0, &peak);
+  printf("wheel PID step over 40 s: error history vs the exact ZOH recursion %.2e of the step\n", err / THETA0);
+  assert_true(err < 1e-8 * THETA0);
+  release(&f);
+}
+
+static int cmp(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static void test_handover_and_requirement(void **state) {
+  (void)state;
+  fixture f;
+  if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 12, 30, THETA0, "\"STR\", \"GYR\"")) < 0)
+    fail_msg("%s", titop_errmsg());
+  assert_int_equal(titop_mission_run(f.m), TITOP_OK);
+  double t0, t1;
+  assert_int_equal(titop_mission_phase_time(f.m, 1, &t0, &t1), TITOP_OK);
+  assert_true(fabs(t0 - 12.0) < 1e-9);
+  const double *h;
+  size_t nrow, n, cnt = 0;
+  titop_mission_history(f.m, &h, &nrow, &n);
+  double *v = malloc(n * sizeof *v);
+  for (size_t k = 0; k < n; k++) {
+    double t = h[nrow * k];
+    assert_true(h[1 + TITOP_MISSION_PHASE + nrow * k] == (t < 12.0 - 1e-9 ? 0.0 : 1.0));
+    if (t >= 13.0 - 1e-9) v[cnt++] = fabs(h[1 + TITOP_MISSION_ATT + nrow * k]);
+  }
+  qsort(v, cnt, sizeof *v, cmp);
+  double q = v[(size_t)ceil(0.9 * (double)cnt) - 1];
+  titop_mission_result r;
+  assert_int_equal(titop_mission_get_result(f.m, 0, &r), TITOP_OK);
+  printf("APE(90 %%) over [13, 30] s: %.6e rad from %zu samples, order statistic %.6e\n", r.value, r.nsamples, q);
+  assert_int_equal(r.nsamples, cnt);
+  assert_true(r.evaluated);
+  assert_true(r.value == q);
+  assert_int_equal(r.pass, q <= 1e-3);
+  free(v);
+  release(&f);
+}
+
+static void expect(const char *ctl, const char *scen, titop_status code, const char *needle) {
+  fixture f;
+  titop_status st = make(&f, ctl, scen);
+  if (st != code || !strstr(titop_errmsg(), needle))
+    fail_msg("expected %s with '%s', got %s: %s", titop_status_name(code), needle, titop_status_name(st), titop_errmsg());
+  printf("  %-22s %s\n", titop_status_name(st), titop_errmsg());
+  release(&f);
+}
+
+static void test_errors(void **state) {
+  (void)state;
+  const char *s2 = "\"STR\", \"GYR\"";
+  expect(CTL_DEFAULT, scenario_text("nope", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_UNKNOWN_NAME, "'nope'");
+  expect(CTL_DEFAULT, scenario_text("thr", "XYZ*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_UNKNOWN_NAME, "XYZ*");
+  expect(CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, "\"STR\", \"CAM\""),
+         TITOP_E_UNKNOWN_NAME, "'CAM'");
+  expect(CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, "\"STR\""), TITOP_E_SPEC,
+         "rate sensor");
+  expect("\"thr\": {\"type\": \"lqr\", \"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "simulation.controllers.thr");
+  expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 5, \"bandwidth\": 0.2}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "one rate");
+  expect("\"thr\": {\"rate\": 10, \"bandwidth\": -1}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "bandwidth");
+  fixture f;
+  if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2)) < 0)
+    fail_msg("%s", titop_errmsg());
+  assert_int_equal(titop_mission_set_controller(f.m, "/nonexistent/libctl.so", NULL), TITOP_E_IO);
+  titop_mission_result r;
+  assert_int_equal(titop_mission_get_result(f.m, 0, &r), TITOP_E_MISUSE);
+  assert_int_equal(titop_mission_run(f.m), TITOP_OK); /* the failed load left the baseline in place */
+  assert_int_equal(titop_mission_run(f.m), TITOP_E_MISUSE);
+  assert_int_equal(titop_mission_get_result(f.m, 1, &r), TITOP_E_ARG);
+  release(&f);
+  assert_int_equal(titop_mission_new(NULL, NULL, 0, NULL, NULL, NULL), TITOP_E_NULL);
+  titop_mission_free(NULL);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_design),           cmocka_unit_test(test_step_thrusters),
+      cmocka_unit_test(test_step_wheels),      cmocka_unit_test(test_handover_and_requirement),
+      cmocka_unit_test(test_errors),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
