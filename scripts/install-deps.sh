@@ -16,6 +16,7 @@ packages=(
   python3-pytest python3-matplotlib    # binding tests, singular-value plots
   python3-jsonschema                   # a third-party validator of the spec's JSON Schema (tests)
   octave octave-control                # a real client of the exports (interop tests)
+  chromium                             # a real browser: headless screenshot of the mission report (tests)
 )
 
 missing=()

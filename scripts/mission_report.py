@@ -110,6 +110,7 @@ def main(argv):
     ru = np.asarray(run["u"], dtype=float).reshape(len(rt), -1)
     yn, un = names(run, "output_names"), names(run, "input_names")
     phases, reqs = res["phases"], res["requirements"]
+    seed = "the spec's" if res["seed"] is None else str(res["seed"])
 
     fig, ax = plt.subplots(figsize=(9, 4))
     phase_spans(ax, phases)
@@ -195,7 +196,7 @@ def main(argv):
 
     md = ["# Mission report: %s" % res["scenario"], "",
           "- spacecraft spec: `%s`; scenario: `%s`" % (res["spec"], res["scenario_file"]),
-          "- controller: %s; seed: %s; status: %s" % (res["controller"], res["seed"], res["status"]),
+          "- controller: %s; seed: %s; status: %s" % (res["controller"], seed, res["status"]),
           "- timeline %.0f s flown in %.1f s of wall time; **science time %s s**; %s" %
           (res["duration"], res["wall_time"], science, verdict), "",
           "## Compliance", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -212,7 +213,7 @@ def main(argv):
          ".FAIL{background:#f8d0d0}.pass{background:#d8f0d0}img{max-width:100%}</style></head><body>",
          "<h1>Mission report: %s</h1>" % e(res["scenario"]),
          "<p>spacecraft spec <code>%s</code>, scenario <code>%s</code>, controller %s, seed %s, status %s</p>" %
-         (e(res["spec"]), e(res["scenario_file"]), e(res["controller"]), e(str(res["seed"])), e(res["status"])),
+         (e(res["spec"]), e(res["scenario_file"]), e(res["controller"]), e(seed), e(res["status"])),
          "<p>timeline %.0f s flown in %.1f s of wall time; <b>science time <span id=\"science\">%s</span> s</b>; %s</p>" %
          (res["duration"], res["wall_time"], science, verdict),
          "<h2>Compliance</h2><table id=\"compliance\"><tr>" + "".join("<th>%s</th>" % e(x) for x in head) + "</tr>"]

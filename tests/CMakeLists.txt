@@ -133,6 +133,14 @@ if(TITOP_SYSTEM_PYTHON)
   add_test(NAME python.sim COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sim.py)
   set_tests_properties(python.sim PROPERTIES LABELS "python;sim;interop" ENVIRONMENT "${py_env};${sim_env}")
+  # the mission report (issue 9): tables vs numpy, PNGs, a headless browser, a user controller
+  set(mission_env "${sim_env}")
+  if(NOT TITOP_SANITIZE)
+    list(APPEND mission_env "TITOP_MISSION_SPCM=1")
+  endif()
+  add_test(NAME cli.mission COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_mission.py)
+  set_tests_properties(cli.mission PROPERTIES LABELS "cli;mission;interop" ENVIRONMENT "${mission_env}")
   add_test(NAME cli.octave COMMAND ${TITOP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_octave.py
     $<TARGET_FILE:titop_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_octave)
   set_tests_properties(cli.octave PROPERTIES LABELS "cli;interop" SKIP_RETURN_CODE 77)
