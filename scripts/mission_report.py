@@ -203,6 +203,23 @@ def main(argv):
     md += ["| " + " | ".join(r) + " |" for r in rows]
     md += ["", "## Phases", "", "| phase | controller | start [s] | end [s] |", "|---|---|---|---|"]
     md += ["| " + " | ".join(r) + " |" for r in prow]
+    mg = res.get("margins", [])
+    mrows = []
+    for ph in sorted({x["phase"] for x in mg}, key=lambda n: [p["name"] for p in phases].index(n)):
+        xs = [x for x in mg if x["phase"] == ph]
+        nom = [x for x in xs if x["sample"] == 0][0]
+        worst = min(xs, key=lambda x: (x["stable"], x["disk_alpha"] or 0.0))
+        ok = all(x["meets_6db_30deg"] for x in xs)
+        mrows.append([ph, "%d" % (len(xs) - 1), fmt(nom["gain_margin_db"], "%.1f"), fmt(nom["phase_margin_deg"], "%.1f"),
+                      fmt(nom["disk_alpha"], "%.3f"), fmt(worst["gain_margin_db"], "%.1f"),
+                      fmt(worst["phase_margin_deg"], "%.1f"), fmt(worst["disk_alpha"], "%.3f"),
+                      "%d" % worst["sample"], "yes" if ok else "NO"])
+    mhead = ["phase", "samples", "GM nominal [dB]", "PM nominal [deg]", "disk alpha nominal", "GM worst [dB]",
+             "PM worst [deg]", "disk alpha worst", "worst sample", ">= 6 dB, 30 deg"]
+    if mrows:
+        md += ["", "## Controller margins (disk-based, loop-at-a-time, on the LFT)", "",
+               "| " + " | ".join(mhead) + " |", "|" + "---|" * len(mhead)]
+        md += ["| " + " | ".join(r) + " |" for r in mrows]
     md += ["", "## Plots", ""] + ["### %s\n\n![%s](%s)\n" % (t, t, f) for f, t in PLOTS]
     atomic_write(os.path.join(d, "report.md"), "\n".join(md) + "\n")
 
@@ -221,6 +238,10 @@ def main(argv):
         h.append("<tr class=\"%s\">" % e(r[-1].split()[0]) + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>")
     h += ["</table>", "<h2>Phases</h2><table><tr><th>phase</th><th>controller</th><th>start [s]</th><th>end [s]</th></tr>"]
     h += ["<tr>" + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>" for r in prow]
+    if mrows:
+        h += ["</table>", "<h2>Controller margins (disk-based, loop-at-a-time, on the LFT)</h2><table id=\"margins\"><tr>" +
+              "".join("<th>%s</th>" % e(x) for x in mhead) + "</tr>"]
+        h += ["<tr>" + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>" for r in mrows]
     h += ["</table>", "<h2>Plots</h2>"]
     h += ["<h3>%s</h3><img src=\"%s\" alt=\"%s\">" % (e(t), e(f), e(t)) for f, t in PLOTS]
     h += ["</body></html>"]

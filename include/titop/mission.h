@@ -23,6 +23,7 @@
  *   titop_mission_history(M, &data, &nrow, &n)       the mission channels (names: titop_mission_channel)
  *   titop_mission_nreqs(M), titop_mission_get_result(M, i, &r)   compliance of each requirement
  *   titop_mission_get_design(M, &d)                  what the baseline laws know of the spacecraft
+ *   titop_mission_margins(M, spec, n, seed, cap, out, &nout)   disk margins of the laws on the LFT
  *   titop_mission_phase_time(M, i, &t0, &t1), titop_mission_science_time(M)
  */
 #ifndef TITOP_MISSION_H
@@ -191,6 +192,38 @@ TITOP_API titop_status titop_mission_history(const titop_mission *m, const doubl
 /* titop_mission_get_design -- the design data of the baseline laws.
  * Returns TITOP_OK; TITOP_E_NULL. Verified: tests/mission/test_mission_run.c (closed forms). */
 TITOP_API titop_status titop_mission_get_design(const titop_mission *m, titop_mission_design *d);
+
+/* Stability margins of one phase's law at one spacecraft (titop_mission_margins). */
+typedef struct titop_mission_margin {
+  size_t phase;        /* the phase */
+  size_t sample;       /* 0: the mission's parameter values; k >= 1: titop_lft_sample(seed, k - 1) */
+  int stable;          /* the closed loop is stable (else the margins below are 0) */
+  double alpha[3];     /* loop-at-a-time disk margins of the body axes x, y, z (balanced, sigma = 0) */
+  double gm_db[3], pm_deg[3]; /* their disk-based gain (dB, the smaller side) and phase (deg) margins */
+  double w[3];         /* critical frequencies, rad/s */
+  double multi_alpha, multi_gm_db, multi_pm_deg; /* all three axes perturbed at once */
+} titop_mission_margin;
+
+/* titop_mission_margins -- disk margins of the baseline laws on the LFT of the spec.
+ * Purpose:   for each phase driven by the wheels (thruster phases are pulse-modulated: not
+ *            analysed), at the mission's parameter values and at nsamples sampled spacecraft
+ *            (titop_lft_sample(seed, k)): the loop broken at the body torque, plant the LFT
+ *            from the wheels (through the allocation) to the phase's attitude and rate sensors,
+ *            controller the law in continuous time (PID, roll-off, notches, the hold's delay
+ *            e^{-s ts/2} by a Pade approximant), disk margins by titop_margins_disk. The
+ *            disk-based gain and phase margins bound the classical ones from below.
+ * Arguments: m [in]; spec [in] the spec the mission was made from; nsamples [in]; seed [in];
+ *            cap [in] capacity of out; out [out] (nphases_analysed x (nsamples + 1) entries,
+ *            phase-major; those beyond cap are counted but not written); nout [out] the count.
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_SINGULAR (a LOS sensor blind to a rotation); the
+ *            errors of titop_spec_build, titop_lft_select_names (a sensor
+ *            the LFT has not), titop_margins_disk; TITOP_E_NOMEM.
+ * Method:    docs/mission.md section 5.5. Cost: one titop_spec_build, then per sample one LFT
+ *            evaluation and one disk-margin computation (O(n^3)).
+ * Verified:  tests/mission/test_mission_run.c (a rigid bus: the margins of the continuous PD loop
+ *            in closed form). */
+TITOP_API titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spec, size_t nsamples,
+                                             uint64_t seed, size_t cap, titop_mission_margin *out, size_t *nout);
 
 /* titop_mission_nreqs, titop_mission_get_result -- the compliance table after the run.
  * Returns TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (i out of range); TITOP_E_MISUSE (not run). */

@@ -28,7 +28,9 @@
 #define PROGRESS_WALL 0.25 /* s of wall-clock time between two progress lines */
 #define RAD2AS 206264.80624709636 /* arcsec per rad: the report's unit */
 
-enum { OPT_SCENARIO = 1300, OPT_CONTROLLER, OPT_CONTROLLER_ARGS, OPT_NOREPORT };
+enum { OPT_SCENARIO = 1300, OPT_CONTROLLER, OPT_CONTROLLER_ARGS, OPT_NOREPORT, OPT_MARGINS };
+#define DEFAULT_MARGIN_SAMPLES 20 /* sampled spacecraft for the margins, besides the nominal */
+#define MARGIN_SEED 1             /* their seed (titop_lft_sample) */
 
 typedef struct mission_args {
   const char *spec, *scenario, *out, *controller, *ctl_args;
@@ -36,6 +38,7 @@ typedef struct mission_args {
   char **names;
   double *vals;
   int have_seed, quiet, noreport;
+  long margins;
   unsigned long long seed;
 } mission_args;
 
@@ -69,6 +72,7 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
                                        {"controller", required_argument, NULL, OPT_CONTROLLER},
                                        {"controller-args", required_argument, NULL, OPT_CONTROLLER_ARGS},
                                        {"no-report", no_argument, NULL, OPT_NOREPORT},
+                                       {"margins", required_argument, NULL, OPT_MARGINS},
                                        {"quiet", no_argument, NULL, OPT_QUIET},
                                        {NULL, 0, NULL, 0}};
   int c;
@@ -83,6 +87,11 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
       case OPT_CONTROLLER: a->controller = optarg; break;
       case OPT_CONTROLLER_ARGS: a->ctl_args = optarg; break;
       case OPT_NOREPORT: a->noreport = 1; break;
+      case OPT_MARGINS:
+        a->margins = strtol(optarg, &end, 10);
+        if (!end || end == optarg || *end || a->margins < -1)
+          return cli_usage(v, "--margins %s: expected a number of samples >= 0 (-1: none)", optarg);
+        break;
       case OPT_QUIET: a->quiet = 1; break;
       case OPT_SEED:
         a->seed = strtoull(optarg, &end, 0);
@@ -193,7 +202,7 @@ static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON
 
 /* results.json: what the report shows, every number as the library computed it. */
 static int write_results(const mission_args *a, titop_mission *m, const titop_scenario *sc, const char *status,
-                         double wall) {
+                         double wall, size_t nmar, const titop_mission_margin *mar) {
   cJSON *root = cJSON_CreateObject(), *ph = cJSON_AddArrayToObject(root, "phases"),
         *rq = cJSON_AddArrayToObject(root, "requirements");
   cJSON_AddStringToObject(root, "scenario", titop_scenario_name(sc));
@@ -251,6 +260,27 @@ static int write_results(const mission_args *a, titop_mission *m, const titop_sc
     all &= r.evaluated && r.pass;
   }
   cJSON_AddBoolToObject(root, "all_pass", all);
+  /* the margins: per phase the worst over the samples, and every sample */
+  cJSON *mg = cJSON_AddArrayToObject(root, "margins");
+  for (size_t i = 0; i < nmar; i++) {
+    const titop_mission_margin *r = &mar[i];
+    titop_scenario_phase p;
+    titop_scenario_get_phase(sc, r->phase, &p);
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "phase", p.name);
+    cJSON_AddNumberToObject(o, "sample", (double)r->sample);
+    cJSON_AddBoolToObject(o, "stable", r->stable);
+    double gm = INFINITY, pm = INFINITY, al = INFINITY;
+    for (int k = 0; k < 3; k++) gm = fmin(gm, r->gm_db[k]), pm = fmin(pm, r->pm_deg[k]), al = fmin(al, r->alpha[k]);
+    cJSON_AddItemToObject(o, "disk_alpha", num(al));
+    cJSON_AddItemToObject(o, "gain_margin_db", num(gm));
+    cJSON_AddItemToObject(o, "phase_margin_deg", num(pm));
+    cJSON_AddItemToObject(o, "multi_alpha", num(r->multi_alpha));
+    cJSON_AddItemToObject(o, "multi_gain_margin_db", num(r->multi_gm_db));
+    cJSON_AddItemToObject(o, "multi_phase_margin_deg", num(r->multi_pm_deg));
+    cJSON_AddBoolToObject(o, "meets_6db_30deg", r->stable && gm >= 6.0 && pm >= 30.0);
+    cJSON_AddItemToArray(mg, o);
+  }
   char *text = cJSON_Print(root), path[4096];
   cJSON_Delete(root);
   if (!text) return cli_fail("mission", TITOP_E_NOMEM);
@@ -271,6 +301,7 @@ int cmd_mission(int argc, char **argv) {
   const cli_verb *v = cli_find_verb("mission");
   mission_args a;
   memset(&a, 0, sizeof a);
+  a.margins = DEFAULT_MARGIN_SAMPLES;
   a.names = calloc((size_t)argc + 1, sizeof *a.names);
   a.vals = calloc((size_t)argc + 1, sizeof *a.vals);
   titop_spec *spec = NULL;
@@ -306,7 +337,17 @@ int cmd_mission(int argc, char **argv) {
     }
     double wall = now() - pr.t0;
     int wrc = write_mats(&a, m, status);
-    if (wrc == CLI_OK) wrc = write_results(&a, m, sc, status, wall);
+    size_t nmar = 0, cap = 0;
+    titop_mission_margin *mar = NULL;
+    if (wrc == CLI_OK && !a.controller && a.margins >= 0) { /* the baseline laws' margins on the LFT */
+      cap = (size_t)(a.margins + 1) * titop_scenario_nphases(sc);
+      mar = calloc(cap, sizeof *mar);
+      if (!mar) wrc = cli_fail("mission", TITOP_E_NOMEM);
+      else if ((st = titop_mission_margins(m, spec, (size_t)a.margins, MARGIN_SEED, cap, mar, &nmar)) < 0)
+        wrc = cli_fail("mission", st);
+    }
+    if (wrc == CLI_OK) wrc = write_results(&a, m, sc, status, wall, nmar, mar);
+    free(mar);
     if (wrc == CLI_OK && !a.noreport) wrc = cli_report("mission", a.out);
     if (wrc == CLI_OK && !a.quiet) {
       printf("%-8s %-8s %-12s %12s %12s %8s  %s\n", "req", "phase", "index", "value [as]", "bound [as]", "margin",

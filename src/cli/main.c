@@ -125,7 +125,8 @@ static const cli_verb verbs[] = {
      "  friction, ... included where they are differentiable).\n"},
     {"mission", cmd_mission, "fly a scenario's timeline and write its pointing report",
      "usage: titop mission SPEC --scenario FILE [--set NAME=VALUE ...] [--seed S]\n"
-     "                     [--controller lib.so [--controller-args STR]] [--no-report] [--quiet] -o DIR\n"
+     "                     [--controller lib.so [--controller-args STR]] [--margins N] [--no-report]\n"
+     "                     [--quiet] -o DIR\n"
      "  Fly the scenario (docs/mission.md): slew, coarse and fine pointing on the nonlinear simulator\n"
      "  with the baseline laws of the spec's simulation.controllers, or a user controller library\n"
      "  (titop/controller.h; it also reads mission.qref0..3, mission.wref_*, mission.aref_*,\n"
@@ -133,7 +134,9 @@ static const cli_verb verbs[] = {
      "  true errors. DIR receives run.mat (t, y, u), mission.mat (t and the mission channels att.*,\n"
      "  los.*, att_meas.*, los_meas.*, mission.*), results.json (phases, compliance table, science\n"
      "  time) and, unless --no-report, report.md, index.html and PNG plots drawn by\n"
-     "  scripts/mission_report.py (python3-matplotlib). Exit 0 when the mission ran (whether or not\n"
+     "  scripts/mission_report.py (python3-matplotlib). --margins N: the baseline laws' disk margins\n"
+     "  on the LFT at the nominal and N sampled spacecraft (default 20; -1: none).\n"
+     "  Exit 0 when the mission ran (whether or not\n"
      "  the requirements pass: see results.json all_pass), 1 when it failed (what it recorded is written).\n"},
     {"metrics", cmd_metrics, "ESA pointing error indices of recorded time histories",
      "usage: titop metrics RUN --signal NAME[,NAME] [--signal ...] --index APE|MPE|RPE|PDE [--dt S] [--dts S]\n"

@@ -56,6 +56,9 @@ struct titop_mission {
   void *progress_user;
   int ran;
   titop_status run_status;
+  size_t nset;                 /* the parameter values the mission was created at (copies) */
+  char **pnames;
+  double *pvals;
   titop_mission_result *res;
   double *pstart, *pend;
   double science;
@@ -289,6 +292,9 @@ void titop_mission_free(titop_mission *m) {
   free(m->res);
   free(m->pstart);
   free(m->pend);
+  for (size_t i = 0; i < m->nset; i++) free(m->pnames[i]);
+  free(m->pnames);
+  free(m->pvals);
   free(m);
 }
 
@@ -308,6 +314,12 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
   m->duration = titop_scenario_duration(sc);
   TITOP_TRY(titop_scenario_slew(sc, m->axis, &m->angle, &m->omega));
   TITOP_TRY(titop_sim_new(spec, n, names, values, &m->sim));
+  TITOP_TRY(titop__calloc(n + 1, sizeof *m->pnames, &m->pnames));
+  TITOP_TRY(titop__calloc(n + 1, sizeof *m->pvals, &m->pvals));
+  for (; m->nset < n; m->nset++) {
+    TITOP_TRY(titop__strdup(names[m->nset], &m->pnames[m->nset]));
+    m->pvals[m->nset] = values[m->nset];
+  }
   TITOP_TRY(titop_sim_dims(m->sim, &m->nx, &m->nu, &m->ny));
   TITOP_TRY(titop_sim_get_method(m->sim, NULL, &m->step, NULL, NULL));
   TITOP_TRY(titop__calloc(m->ny + TITOP_MISSION_NREF, sizeof *m->ext, &m->ext));
@@ -527,3 +539,16 @@ titop_status titop_mission_phase_time(const titop_mission *m, size_t i, double *
 }
 
 double titop_mission_science_time(const titop_mission *m) { return m ? m->science : NAN; }
+
+/* ---- for mission_margins.c ----------------------------------------------------------------- */
+
+const ctl_design *mission__design_of(const titop_mission *m) { return &m->design; }
+const titop_scenario *mission__scenario_of(const titop_mission *m) { return m->sc; }
+const ctl_law *mission__law_of(const titop_mission *m, size_t phase) { return &m->laws[phase]; }
+const char *mission__output_name(const titop_mission *m, size_t i) { return m->ext[i]; }
+const char *mission__input_name(const titop_mission *m, size_t i) { return m->inames[i]; }
+void mission__params_of(const titop_mission *m, size_t *n, const char *const **names, const double **values) {
+  *n = m->nset;
+  *names = (const char *const *)m->pnames;
+  *values = m->pvals;
+}

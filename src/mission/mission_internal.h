@@ -107,5 +107,12 @@ titop_status mission__mount(titop_sim *sim, size_t yq, double q[4]);
  * t, then the TITOP_MISSION_* channels), phases' start and end times. */
 titop_status mission__eval_req(const titop_scenario *sc, size_t k, const double *hist, size_t nh, size_t nrow,
                                double ts, const double *pstart, const double *pend, titop_mission_result *r);
+/* mission.c: what mission_margins.c reads of a mission. */
+const ctl_design *mission__design_of(const titop_mission *m);
+const titop_scenario *mission__scenario_of(const titop_mission *m);
+const ctl_law *mission__law_of(const titop_mission *m, size_t phase);
+const char *mission__output_name(const titop_mission *m, size_t i);
+const char *mission__input_name(const titop_mission *m, size_t i);
+void mission__params_of(const titop_mission *m, size_t *n, const char *const **names, const double **values);
 
 #endif

@@ -15,7 +15,11 @@
  *  3. the same with the wheels and an integrator (T_k adds -J_xx w_c^2 / T_i sum_j e_j ts).
  *  4. the hand-over time and a requirement's value: the APE p-quantile over its window equals
  *     the order statistic of |att.x| computed here from the history.
- *  5. bad input: each error names its culprit. */
+ *  5. margins: the loop-at-a-time disk margin of each axis of the wheel law equals
+ *     1 / sup_w |S(jw) - 1/2| (balanced disk, Seiler et al. 2020 eq. 7) with S = 1 / (1 + L),
+ *     L(s) = (J_aa / J_eff,a) (k_p + k_d s + k_i / s) (1 - s ts/4) / ((1 + s ts/4) s^2), evaluated
+ *     here on a dense grid refined by golden section (no state space, no titop).
+ *  6. bad input: each error names its culprit. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -265,6 +269,58 @@ static void test_handover_and_requirement(void **state) {
   release(&f);
 }
 
+/* sup_w |1 / (1 + L(jw)) - 1/2| of the closed-form loop of axis a. */
+static double peak_s(double jr, double wc, double zeta, double ti) {
+  double kp = wc * wc, kd = 2.0 * zeta * wc, ki = kp / ti, tau = TS / 2.0, best = 0.0, wb = 0.0;
+  double lw = log(1e-4), hw = log(1e3);
+  for (int pass = 0; pass < 2; pass++) {
+    int n = pass ? 2000 : 20000;
+    double a = pass ? log(wb) - 0.01 : lw, b = pass ? log(wb) + 0.01 : hw;
+    for (int i = 0; i <= n; i++) {
+      double w = exp(a + (b - a) * i / n);
+      double complex_re, complex_im;
+      /* L = jr (kp + j kd w + ki / (j w)) (1 - j w tau/2) / ((1 + j w tau/2) (j w)^2) */
+      double cr = kp, ci = kd * w - ki / w;                   /* PID */
+      double pr = 1.0, pi_ = -w * tau / 2.0, qr = 1.0, qi = w * tau / 2.0; /* Pade */
+      double nr = cr * pr - ci * pi_, ni = cr * pi_ + ci * pr;
+      double dd = qr * qr + qi * qi;
+      double lr = (nr * qr + ni * qi) / dd, li = (ni * qr - nr * qi) / dd;
+      lr *= -jr / (w * w), li *= -jr / (w * w);               /* / (j w)^2 = -1 / w^2 */
+      double sr = 1.0 + lr, si = li, sd = sr * sr + si * si;
+      complex_re = sr / sd - 0.5, complex_im = -si / sd;
+      double v = hypot(complex_re, complex_im);
+      if (v > best) best = v, wb = w;
+    }
+  }
+  return best;
+}
+
+static void test_margins(void **state) {
+  (void)state;
+  fixture f;
+  if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, "\"STR\", \"GYR\"")) < 0)
+    fail_msg("%s", titop_errmsg());
+  titop_mission_margin mm[8];
+  size_t n = 0;
+  if (titop_mission_margins(f.m, f.spec, 2, 7, 8, mm, &n) < 0) fail_msg("%s", titop_errmsg());
+  assert_int_equal(n, 3); /* the wheel phase only: nominal and 2 samples */
+  titop_mission_design d;
+  titop_mission_get_design(f.m, &d);
+  double b = beta(), sb2 = sin(b) * sin(b), ieff[3] = {2.0 * IA * sb2, 2.0 * IA * sb2, 4.0 * IA * (1.0 - sb2)};
+  double worst = 0.0;
+  for (int a = 0; a < 3; a++) {
+    double jr = d.J[a + 3 * a] / (d.J[a + 3 * a] - ieff[a]);
+    double alpha = 1.0 / peak_s(jr, 0.3, 0.8, 40.0);
+    worst = fmax(worst, fabs(mm[0].alpha[a] - alpha) / alpha);
+    printf("axis %d: disk margin %.6f (closed form %.6f), gain margin %.2f dB, phase margin %.1f deg at %.3f rad/s\n", a,
+           mm[0].alpha[a], alpha, mm[0].gm_db[a], mm[0].pm_deg[a], mm[0].w[a]);
+  }
+  assert_true(mm[0].stable && mm[0].phase == 1 && mm[0].sample == 0 && mm[2].sample == 2);
+  assert_true(worst < 1e-6);
+  assert_true(mm[0].multi_alpha <= fmin(mm[0].alpha[0], fmin(mm[0].alpha[1], mm[0].alpha[2])) * (1 + 1e-9));
+  release(&f);
+}
+
 static void expect(const char *ctl, const char *scen, titop_status code, const char *needle) {
   fixture f;
   titop_status st = make(&f, ctl, scen);
@@ -307,7 +363,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_design),           cmocka_unit_test(test_step_thrusters),
       cmocka_unit_test(test_step_wheels),      cmocka_unit_test(test_handover_and_requirement),
-      cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_margins),          cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
