@@ -356,6 +356,7 @@ static const spec_field F_SENSOR[] = {
     {"orientation", &T_ROTATION, 0, "sensor frame in the body frame"},
     {"telescope", &T_NAME, 0, "fgs only: the telescope (optics) whose line of sight it measures, instead of a body"},
     {"rate", &T_NUMBER, 0, "simulator: sampling rate, Hz"},
+    {"delay", &T_NUMBER, 0, "simulator: latency, s (the sample at t measures the state at t - delay)"},
     {"noise", &T_NOISE, 0, "simulator: noise"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};

@@ -107,10 +107,13 @@ typedef struct sim_sensor {
   double rate;              /* Hz, 0: sampled at every step */
   double nea[3], arw[3], rrw[3], bias[3], binst[3], sf[3], lfe[3], dens[3], quant[3];
   int model;                /* 1: a rate or a noise source is given (else ideal, continuous) */
+  double delay;             /* latency, s: the sample at t measures the ideal reading at t - delay */
   /* state */
   long k;                   /* index of the last sample taken, -1: none */
   double beta[3], gm[3], lph[3]; /* random-walk bias, Gauss-Markov bias, LFE phase */
   double held[4];           /* the measurement held (zero-order hold) */
+  double *rbt, *rby;        /* delay > 0: ring of the ideal readings (rby: rbcap x nout) at the steps' times rbt */
+  size_t rbcap, rbn, rb0;   /* its capacity, count and oldest entry */
 } sim_sensor;
 
 struct titop_sim {
@@ -196,6 +199,8 @@ double sim__thr_next_edge(const titop_sim *s, double t0, double t1);
 /* sim_sensor.c */
 titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec);
 void sim__sensor_reset(titop_sim *s);
+titop_status sim__sensor_prepare(titop_sim *s);
+void sim__sensor_free(titop_sim *s);
 int sim__sensor_due(const titop_sim *s, double t);
 void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);

@@ -215,7 +215,7 @@ void titop_sim_free(titop_sim *s) {
   free(s->hy);
   free(s->wheels);
   free(s->thrs);
-  free(s->sens);
+  sim__sensor_free(s);
   free(s->ueff);
   free(s->xs);
   free(s);
@@ -417,6 +417,7 @@ titop_status titop_sim_run(titop_sim *s, double duration) {
   if (!kpwm) TITOP_FAIL(TITOP_E_ARG, "the PWM period %g s is not a whole number of steps of %g s", s->pwm_period, s->step);
   titop_status st = TITOP_OK;
   if (s->method == TITOP_SIM_RK4 && nsteps && (st = rk4_stable(s)) < 0) return st;
+  if ((st = sim__sensor_prepare(s)) < 0) return st;
   int reinit = 1;
   for (size_t k = 0; k < nsteps; k++) {
     long before = s->last_ctl, pbefore = s->last_pwm;

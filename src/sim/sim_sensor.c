@@ -38,6 +38,11 @@
 #define TAU_BIAS 300.0
 #define LFE_PERIOD 5700.0
 #define SAMPLE_TOL 1e-6
+/* RING_SPARE  readings of a delay line beyond delay / step: the one at or before t - delay, the
+ *             current one, and one for round-off in the ratio.                                   */
+#define RING_SPARE 3.0
+
+#define RUN_FAIL(code, ...) return titop__err_set((code), "titop_sim_run", __VA_ARGS__)
 
 enum { SRC_RRW = 1, SRC_ARW = 2, SRC_GM = 3, SRC_NEA = 4, SRC_WHITE = 5, SRC_GM0 = 6, SRC_LFE = 7 };
 
@@ -109,9 +114,11 @@ titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec) {
     spec__path_init(&p, "sensors");
     spec__path_index(&p, k);
     titop_status st = spec__num_field(spec, node, "rate", 0.0, &p, &se->rate);
+    if (st >= 0) st = spec__num_field(spec, node, "delay", 0.0, &p, &se->delay);
     if (st < 0) return titop__err_wrap(st, "titop_sim_new");
     if (!(se->rate >= 0.0) || !isfinite(se->rate)) return spec__fail(spec, &p, TITOP_E_SPEC, "rate: must be >= 0 Hz");
-    int given = se->rate > 0.0;
+    if (!(se->delay >= 0.0) || !isfinite(se->delay)) return spec__fail(spec, &p, TITOP_E_SPEC, "delay: must be >= 0 s");
+    int given = se->rate > 0.0 || se->delay > 0.0;
     size_t l = spec__path_key(&p, "noise");
     if ((st = nums3(spec, noise, "nea", &p, se->nea, &given)) < 0) return st;
     if ((st = nums3(spec, noise, "arw", &p, se->arw, &given)) < 0) return st;
@@ -148,7 +155,91 @@ void sim__sensor_reset(titop_sim *s) {
     titop_rng_init(&r, s->seed, 16u * (uint64_t)se->mount + SRC_LFE, 0);
     for (int a = 0; a < 3; a++) se->lph[a] = 2.0 * 3.14159265358979323846 * titop_rng_uniform(&r);
     memset(se->held, 0, sizeof se->held);
+    se->rbn = se->rb0 = 0;
   }
+}
+
+/* The delay lines must hold delay / step + 1 readings: grown (oldest first) before a run, when the
+ * step may have changed. */
+titop_status sim__sensor_prepare(titop_sim *s) {
+  for (size_t i = 0; i < s->nsens; i++) {
+    sim_sensor *se = &s->sens[i];
+    if (!se->model || !(se->delay > 0.0)) continue;
+    double need = ceil(se->delay / s->step) + RING_SPARE;
+    if (need > 1e8) RUN_FAIL(TITOP_E_ARG, "sensor '%s': delay %g s is %.3g steps of %g s", s->ynames[se->out0], se->delay, need, s->step);
+    size_t cap = (size_t)need, no = se->nout;
+    if (cap <= se->rbcap) continue;
+    double *t = malloc(cap * sizeof *t), *y = malloc(cap * no * sizeof *y);
+    if (!t || !y) {
+      free(t);
+      free(y);
+      RUN_FAIL(TITOP_E_NOMEM, "out of memory for the delay line of sensor '%s' (%zu readings)", s->ynames[se->out0], cap);
+    }
+    for (size_t k = 0; k < se->rbn; k++) {
+      size_t j = (se->rb0 + k) % se->rbcap;
+      t[k] = se->rbt[j];
+      memcpy(y + k * no, se->rby + j * no, no * sizeof *y);
+    }
+    free(se->rbt);
+    free(se->rby);
+    se->rbt = t;
+    se->rby = y;
+    se->rbcap = cap;
+    se->rb0 = 0;
+  }
+  return TITOP_OK;
+}
+
+void sim__sensor_free(titop_sim *s) {
+  for (size_t i = 0; i < s->nsens; i++) {
+    free(s->sens[i].rbt);
+    free(s->sens[i].rby);
+  }
+  free(s->sens);
+}
+
+/* Push the ideal reading y at t into the delay line (once per time), dropping what is older than
+ * the last reading at or before t - delay. */
+static void ring_push(const titop_sim *s, sim_sensor *se, double t, const double *y) {
+  size_t no = se->nout;
+  if (se->rbn && t <= se->rbt[(se->rb0 + se->rbn - 1) % se->rbcap] + SAMPLE_TOL * s->step) return;
+  if (se->rbn == se->rbcap) { /* full (cannot happen after sim__sensor_prepare): the oldest goes */
+    se->rb0 = (se->rb0 + 1) % se->rbcap;
+    se->rbn--;
+  }
+  size_t j = (se->rb0 + se->rbn++) % se->rbcap;
+  se->rbt[j] = t;
+  memcpy(se->rby + j * no, y, no * sizeof *y);
+  while (se->rbn >= 2 && se->rbt[(se->rb0 + 1) % se->rbcap] <= t - se->delay) {
+    se->rb0 = (se->rb0 + 1) % se->rbcap;
+    se->rbn--;
+  }
+}
+
+/* The ideal reading at tq = t - delay [sim-sens-delay]: linear interpolation between the readings
+ * at the steps around tq (a quaternion: its normalised chord, the nearer sign of the second end);
+ * before the first reading, the first reading. */
+static void ring_read(const sim_sensor *se, double tq, double *y) {
+  size_t no = se->nout, j0 = se->rb0, k = 0;
+  if (tq <= se->rbt[j0] || se->rbn == 1) {
+    memcpy(y, se->rby + j0 * no, no * sizeof *y);
+    return;
+  }
+  while (k + 2 < se->rbn && se->rbt[(se->rb0 + k + 1) % se->rbcap] <= tq) k++;
+  size_t ja = (se->rb0 + k) % se->rbcap, jb = (se->rb0 + k + 1) % se->rbcap;
+  const double *ya = se->rby + ja * no, *yb = se->rby + jb * no;
+  double a = fmin(1.0, (tq - se->rbt[ja]) / (se->rbt[jb] - se->rbt[ja])), sg = 1.0, n = 0.0;
+  if (se->kind == SO_QUAT) {
+    double d = 0.0;
+    for (size_t c = 0; c < no; c++) d += ya[c] * yb[c];
+    sg = d < 0.0 ? -1.0 : 1.0;
+  }
+  for (size_t c = 0; c < no; c++) {
+    y[c] = (1.0 - a) * ya[c] + a * sg * yb[c];
+    n += y[c] * y[c];
+  }
+  if (se->kind == SO_QUAT)
+    for (size_t c = 0; c < no; c++) y[c] /= sqrt(n);
 }
 
 static double quantise(double v, double q) { return q > 0.0 ? q * floor(v / q + 0.5) : v; }
@@ -160,7 +251,7 @@ int sim__sensor_due(const titop_sim *s, double t) {
   for (size_t i = 0; i < s->nsens; i++) {
     const sim_sensor *se = &s->sens[i];
     double T = se->rate > 0.0 ? 1.0 / se->rate : s->step;
-    if (se->model && (long)floor(t / T + SAMPLE_TOL * s->step / T) > se->k) return 1;
+    if (se->model && (se->delay > 0.0 || (long)floor(t / T + SAMPLE_TOL * s->step / T) > se->k)) return 1; /* a delay line takes every step */
   }
   return 0;
 }
@@ -174,6 +265,7 @@ void sim__sensor_sample(titop_sim *s, double t, const double *y) {
     if (!se->model) continue;
     double T = se->rate > 0.0 ? 1.0 / se->rate : s->step;
     long j = (long)floor(t / T + SAMPLE_TOL * s->step / T);
+    if (se->delay > 0.0) ring_push(s, se, t, y + se->out0);
     if (j <= se->k) continue;
     double z[3], beta0[3];
     for (long k = se->k + 1; k <= j; k++) { /* the bias processes, one instant at a time */
@@ -188,6 +280,11 @@ void sim__sensor_sample(titop_sim *s, double t, const double *y) {
     }
     se->k = j;
     const double *yi = y + se->out0;
+    double yd[4];
+    if (se->delay > 0.0) {
+      ring_read(se, t - se->delay, yd);
+      yi = yd;
+    }
     double wn[3];
     draw(s, se, SRC_WHITE, j, 3, z);
     for (int c = 0; c < 3; c++) wn[c] = se->dens[c] * sqrt(0.5 / T) * z[c];

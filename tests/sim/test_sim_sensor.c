@@ -17,6 +17,14 @@
  *     the mean within 5 sigma / sqrt(N) of 0 (oracle: the sampling distribution of a normal sample).
  *  3. Zero-order hold: a 10 Hz sensor recorded at every 10 ms step holds its value for 10 samples
  *     and changes only at multiples of 0.1 s; quantised outputs are whole multiples of their step.
+ *  4. Latency [sim-sens-delay]: a rigid bus spinning at w = 0.2 rad/s about its principal axis z
+ *     (constant rate: Euler's equations), star trackers sampled at 10 Hz with delays d = 0.0537 s
+ *     (between steps of 10 ms) and 0.05 s (5 steps), the second turned by a = 0.3 rad about z.
+ *     Oracle, the closed-form attitude: the reading held at t is that of the last sampling instant
+ *     t_k = floor(10 t) / 10, q(t_k - d) = [cos((w (t_k - d) + a) / 2), 0, 0, sin(...)], and q(0)
+ *     (the first reading) while t_k < d. Tolerance: the chord interpolation between steps errs by
+ *     O((w dt)^3) = 1e-9 rad at most (1e-11 measured), the whole-step delay only by RK4 (1e-12). The
+ *     run is split in two (the delay line persists); with the sensors off the reading is q(t).
  */
 #include <math.h>
 #include <setjmp.h>
@@ -194,6 +202,61 @@ static void test_hold_and_quantisation(void **state) {
   drop(&r);
 }
 
+static void test_delay(void **state) {
+  (void)state;
+  static const char *const text =
+      "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 500, \"inertia\": [300, 250, 200]}],\n"
+      " \"sensors\": [\n"
+      "  {\"name\": \"S1\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": [0, 0, 0], \"rate\": 10, \"delay\": 0.0537},\n"
+      "  {\"name\": \"S2\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": [0.1, 0, 0], \"rate\": 10,\n"
+      "   \"delay\": 0.05, \"orientation\": {\"axis\": [0, 0, 1], \"angle\": 0.3}}]}\n";
+  const double w = 0.2, dl[2] = {0.0537, 0.05}, ang[2] = {0.0, 0.3};
+  titop_spec *spec = NULL;
+  if (titop_spec_read_string(text, strlen(text), "delay.json", &spec) < 0) fail_msg("%s", titop_errmsg());
+  titop_sim *sim = NULL;
+  if (titop_sim_new(spec, 0, NULL, NULL, &sim) < 0) fail_msg("%s", titop_errmsg());
+  titop_spec_free(spec);
+  size_t nx, ny, iw, iq[2], ns, nr;
+  titop_sim_dims(sim, &nx, NULL, &ny);
+  double *x = calloc(nx, sizeof *x);
+  titop_sim_get_state(sim, nx, x);
+  assert_int_equal(titop_sim_find(sim, TITOP_CHAN_STATE, "bus.wz", &iw), TITOP_OK);
+  assert_int_equal(titop_sim_find(sim, TITOP_CHAN_OUTPUT, "S1.q0", &iq[0]), TITOP_OK);
+  assert_int_equal(titop_sim_find(sim, TITOP_CHAN_OUTPUT, "S2.q0", &iq[1]), TITOP_OK);
+  x[iw] = w;
+  assert_int_equal(titop_sim_set_state(sim, nx, x), TITOP_OK);
+  assert_int_equal(titop_sim_set_method(sim, TITOP_SIM_RK4, 0.01, 0, 0), TITOP_OK);
+  assert_int_equal(titop_sim_run(sim, 1.0), TITOP_OK);
+  assert_int_equal(titop_sim_run(sim, 1.0), TITOP_OK);
+  const double *ht, *hy;
+  titop_sim_history(sim, TITOP_SIM_TIME, &ht, &nr, &ns);
+  titop_sim_history(sim, TITOP_SIM_OUTPUTS, &hy, &nr, &ns);
+  assert_int_equal(ns, 201);
+  double err[2] = {0, 0};
+  size_t before = 0;
+  for (size_t k = 0; k < ns; k++) {
+    double tk = floor(10.0 * ht[k] + 1e-6) / 10.0;
+    for (int m = 0; m < 2; m++) {
+      double tq = tk - dl[m] > 0.0 ? tk - dl[m] : 0.0, h = 0.5 * (w * tq + ang[m]);
+      double want[4] = {cos(h), 0.0, 0.0, sin(h)};
+      before += m == 0 && tk < dl[m];
+      for (int c = 0; c < 4; c++) err[m] = fmax(err[m], fabs(hy[iq[m] + c + ny * k] - want[c]));
+    }
+  }
+  print_message("delayed star trackers, 201 samples (%zu before the first delayed reading): error %.2e (d = 0.0537 s, "
+                "interpolated), %.2e (d = 5 steps)\n", before, err[0], err[1]);
+  assert_true(before == 10 && err[0] < 1e-9 && err[1] < 1e-12);
+  /* the sensors off: the reading is the attitude now */
+  assert_int_equal(titop_sim_set_effects(sim, 0), TITOP_OK);
+  double *y = calloc(ny, sizeof *y), t = titop_sim_time(sim);
+  titop_sim_get_state(sim, nx, x);
+  assert_int_equal(titop_sim_outputs(sim, t, x, y), TITOP_OK);
+  assert_true(fabs(y[iq[0] + 3] - sin(0.5 * w * t)) < 1e-12);
+  free(x);
+  free(y);
+  titop_sim_free(sim);
+}
+
 static void test_errors(void **state) {
   (void)state;
   titop_sim *sim = NULL;
@@ -210,9 +273,11 @@ static void test_errors(void **state) {
       " \"sensors\": [{\"name\": \"G\", \"type\": \"gyro\", \"body\": \"bus\", \"position\": [0, 0, 0], \"rate\": -1}]}",
       "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 5, \"inertia\": [1, 1, 1]}],"
       " \"thrusters\": [{\"name\": \"T\", \"body\": \"bus\", \"position\": [0, 0, 0], \"direction\": [1, 0, 0],"
-      " \"thrust_max\": -1}]}"};
-  static const char *const culprit[] = {"sensors[0].noise.arw", "rate", "thrusters[0]"};
-  for (int i = 0; i < 3; i++) {
+      " \"thrust_max\": -1}]}",
+      "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 5, \"inertia\": [1, 1, 1]}],"
+      " \"sensors\": [{\"name\": \"S\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": [0, 0, 0], \"delay\": -0.1}]}"};
+  static const char *const culprit[] = {"sensors[0].noise.arw", "rate", "thrusters[0]", "sensors[0]: delay"};
+  for (int i = 0; i < 4; i++) {
     titop_spec *spec = NULL;
     if (titop_spec_read_string(bad[i], strlen(bad[i]), "bad.json", &spec) < 0) fail_msg("%s", titop_errmsg());
     assert_int_equal(titop_sim_new(spec, 0, NULL, NULL, &sim), TITOP_E_SPEC);
@@ -228,6 +293,7 @@ int main(void) {
       cmocka_unit_test(test_determinism),
       cmocka_unit_test(test_statistics),
       cmocka_unit_test(test_hold_and_quantisation),
+      cmocka_unit_test(test_delay),
       cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
