@@ -177,16 +177,33 @@ static const spec_field F_SLOSH[] = {
 static const spec_type T_SLOSH = OBJECT(F_SLOSH, "a sloshing mode");
 static const spec_type T_SLOSHES = ARRAY(&T_SLOSH, "sloshing modes");
 
+static const spec_field F_SPIKE[] = {
+    {"amplitude", &T_NUMBER, REQ, "friction torque during the pulse, N m"},
+    {"width", &T_NUMBER, REQ, "pulse width, fraction of a revolution in (0, 1]"},
+    {"angle", &T_NUMBER, 0, "rotor angle where the pulse starts, rad (default 0)"},
+    END_FIELDS};
+static const spec_type T_SPIKE = OBJECT(F_SPIKE, "a friction spike");
+static const spec_type T_SPIKES = ARRAY(&T_SPIKE, "simulator: friction spikes");
+static const spec_field F_HARMONIC[] = {
+    {"order", &T_NUMBER, REQ, "harmonic number h_i (frequency h_i Omega), > 0"},
+    {"force", &T_NUMBER, 0, "radial force coefficient C_i, N s^2/rad^2 (amplitude C_i Omega^2)"},
+    {"torque", &T_NUMBER, 0, "rocking torque coefficient, N m s^2/rad^2"},
+    {"phase", &T_NUMBER, 0, "phase at phi = 0, rad (default 0)"},
+    END_FIELDS};
+static const spec_type T_HARMONIC = OBJECT(F_HARMONIC, "a harmonic of the wheel disturbance");
+static const spec_type T_HARMONICS = ARRAY(&T_HARMONIC, "simulator: harmonic disturbances (Masterson's empirical model)");
 static const spec_field F_FRICTION[] = {
     {"coulomb", &T_NUMBER, 0, "Coulomb friction torque, N m"},
     {"viscous", &T_NUMBER, 0, "viscous friction, N m s/rad"},
     {"stribeck_speed", &T_NUMBER, 0, "Stribeck speed, rad/s"},
     {"breakaway", &T_NUMBER, 0, "breakaway torque, N m"},
+    {"spikes", &T_SPIKES, 0, "torque pulses once per revolution (bearing or cage defects)"},
     END_FIELDS};
 static const spec_type T_FRICTION = OBJECT(F_FRICTION, "simulator: wheel friction");
 static const spec_field F_IMBALANCE[] = {
     {"static", &T_NUMBER, 0, "static imbalance U_s, kg m"},
     {"dynamic", &T_NUMBER, 0, "dynamic imbalance U_d, kg m^2"},
+    {"harmonics", &T_HARMONICS, 0, "harmonic forces and torques C_i Omega^2 at h_i Omega"},
     END_FIELDS};
 static const spec_type T_IMBALANCE = OBJECT(F_IMBALANCE, "simulator: wheel imbalance");
 

@@ -250,6 +250,8 @@ static void rnea(titop_sim *s, const double *vel, const double *acc, const doubl
   }
   if (u) {
     for (int k = 0; k < 6; k++) s->links[0].f[k] -= s->fenv[k]; /* the environment (sim_env.c) */
+    for (size_t i = 0; s->wheel_dist && i < s->nwheel; i++) /* wheel harmonics on the housings (sim_wheel.c) */
+      for (int k = 0; k < 6; k++) s->links[s->links[s->wheels[i].rotor].parent].f[k] -= s->wheels[i].fh[k];
     for (size_t i = 0; i < s->nin; i++) {
       const sim_input *in = &s->inputs[i];
       if (in->kind == SI_WRENCH) {
@@ -363,7 +365,7 @@ static void applied(const titop_sim *s, const double *x, const double *u, double
     if (s->inputs[i].kind == SI_DOF && !s->dofs[s->inputs[i].dof].wheel1) q[6 + s->inputs[i].dof] += u[i];
   for (size_t i = 0; i < s->nwheel; i++) { /* motor torque limited, friction (sim_wheel.c) */
     const sim_wheel *w = &s->wheels[i];
-    q[6 + w->dof] += sim__wheel_torque(s, w, w->input == SIZE_MAX ? 0.0 : u[w->input], ud[w->dof]);
+    q[6 + w->dof] += sim__wheel_torque(s, w, w->input == SIZE_MAX ? 0.0 : u[w->input], qd[w->dof], ud[w->dof]);
   }
 }
 
@@ -381,6 +383,7 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
   sim__kinematics(s, t, x);
   u = applied_commands(s, t, u);
   sim__env_wrench(s, t, x, s->fenv);
+  s->wheel_dist = sim__wheel_disturbance(s, x);
   /* bias: C(q, v) minus the external wrenches */
   memset(s->acc, 0, n * sizeof *s->acc);
   rnea(s, vel, s->acc, u, s->tau);

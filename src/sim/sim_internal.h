@@ -80,6 +80,14 @@ typedef struct sim_output {
   double rot[9]; /* sensor frame -> link frame */
 } sim_output;
 
+/* A harmonic of a wheel's empirical disturbance, or a friction spike (sim_wheel.c). */
+typedef struct sim_harm {
+  double h, cf, ct, ph; /* order, force and torque coefficients (amplitude c Omega^2), phase */
+} sim_harm;
+typedef struct sim_spike {
+  double amp, width, a0; /* torque (N m), fraction of a revolution, start angle (rad) */
+} sim_spike;
+
 /* A reaction wheel's simulator data (sim_wheel.c): limits, friction, imbalance. */
 typedef struct sim_wheel {
   size_t dof, rotor;   /* the rotor dof and link */
@@ -89,6 +97,10 @@ typedef struct sim_wheel {
   double us, ud;       /* static (kg m) and dynamic (kg m^2) imbalance */
   double e1[3];        /* the rotor-fixed transverse axis of the imbalance at phi = 0 */
   double dI[36];       /* the imbalance's increment of the rotor's spatial inertia */
+  size_t nh, nsp;      /* harmonics and friction spikes */
+  sim_harm *harm;
+  sim_spike *spk;
+  double fh[6];        /* the harmonics' wrench on the housing (its coordinates, at its origin), sim__wheel_disturbance */
 } sim_wheel;
 
 /* A thruster's pulse-width modulation (sim_thr.c): the valve opens at ta with the thrust
@@ -155,6 +167,7 @@ struct titop_sim {
   int gg, srp;               /* the spec's environment */
   double orb_n, orb_inc, orb_raan, srp_area, srp_cr, srp_cp[3], sun[3];
   double fenv[6];            /* the environment's wrench on the root (root coordinates, at its origin) */
+  int wheel_dist;            /* the wheels' harmonic wrenches fh act (sim__wheel_disturbance) */
   double *ueff;              /* the commands as applied (saturated, modulated) */
   double *xs;                /* the state at the start of a step split by events (restored on failure) */
   int linearizing;           /* titop_sim_linearize: a modulated thruster acts by its mean thrust u */
@@ -188,7 +201,9 @@ void sim__env_wrench(titop_sim *s, double t, const double *x, double f[6]);
 /* sim_wheel.c */
 titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, size_t rotor, size_t dof, double mass);
 void sim__wheel_effects(titop_sim *s);
-double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double omega);
+double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double phi, double omega);
+int sim__wheel_disturbance(titop_sim *s, const double *x);
+void sim__wheel_free(titop_sim *s);
 
 /* sim_thr.c */
 titop_status sim__thr_build(titop_sim *s, const titop_spec *spec);

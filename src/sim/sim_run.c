@@ -213,7 +213,7 @@ void titop_sim_free(titop_sim *s) {
   free(s->hx);
   free(s->hu);
   free(s->hy);
-  free(s->wheels);
+  sim__wheel_free(s);
   free(s->thrs);
   sim__sensor_free(s);
   free(s->ueff);

@@ -1,6 +1,6 @@
 /* sim_wheel.c -- reaction-wheel non-idealities (docs/simulator.md section 10.3): torque and
- * speed saturation of the motor, Coulomb + viscous + Stribeck friction, static and dynamic
- * imbalance.
+ * speed saturation of the motor, Coulomb + viscous + Stribeck friction and friction spikes,
+ * static and dynamic imbalance, and the empirical harmonic disturbances.
  *
  *   T_m = sat(u, torque_max), and 0 when |Omega| >= speed_max with u Omega > 0   [sim-rw-sat]
  *   f(Omega) = sqrt(2 e) (T_st - T_c) exp(-(Omega/beta)^2 / 2) Omega / (beta sqrt 2)
@@ -18,6 +18,16 @@
  * with the rotor angle phi, a state, so the radial force m d Omega^2 = U_s Omega^2 and the
  * rocking torque U_d Omega^2 rotate with phi at the wheel speed, come out of the Newton-Euler
  * equations with their gyroscopic and reaction terms, and energy and momentum are conserved.
+ *
+ * Friction spikes [sim-rw-spike]: a pulse of torque A_j opposing the relative rotation while the
+ * rotor angle is in [a_j, a_j + 2 pi w_j) modulo 2 pi (a bearing or cage defect met once per
+ * revolution): the mean drag per revolution is A_j w_j. Harmonics [sim-rw-harm] (Masterson, Miller
+ * and Grogan, J. Sound Vib. 249(3), 2002; simulation.md D.1 rules 1-2, Basilisk JitterSimple): the
+ * empirical forces and rocking torques
+ *   F = sum_i C_i Omega^2 e(h_i phi + p_i),  M = sum_i D_i Omega^2 e(h_i phi + p_i),
+ *   e(a) = cos(a) e1 + sin(a) (u x e1)  (radial, turning with the wheel at h_i Omega)
+ * applied to the housing at the wheel centre as an external wrench (the measured disturbance of a
+ * wheel on a dynamometer: it does not conserve momentum, hence its own effect bit).
  */
 #include <math.h>
 #include <stdint.h>
@@ -33,12 +43,63 @@
  *            speed (rad/s): the friction is linear below it (Basilisk's linear zone, 1e-4 rad/s,
  *            would make the rotor equation stiff: T_c / (OMEGA_EPS I_w) is its rate, 1/s).      */
 #define OMEGA_EPS 1e-2
+#define TWO_PI 6.283185307179586
 
 static titop_status rd(const titop_spec *spec, const cJSON *o, const char *key, spec_path *p, double *v) {
   titop_status st = spec__num_field(spec, o, key, 0.0, p, v);
   if (st < 0) return titop__err_wrap(st, "titop_sim_new");
   if (!isfinite(*v) || *v < 0.0) return spec__fail(spec, p, TITOP_E_SPEC, "%s: must be >= 0 (%g)", key, *v);
   return TITOP_OK;
+}
+
+/* friction.spikes [{amplitude, width, angle}] */
+static titop_status read_spikes(titop_sim *s, const titop_spec *spec, sim_wheel *w, const cJSON *arr, spec_path *p) {
+  int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : 0;
+  if (n <= 0) return TITOP_OK;
+  (void)s;
+  if (!(w->spk = calloc((size_t)n, sizeof *w->spk))) TITOP_FAIL(TITOP_E_NOMEM, "out of memory");
+  size_t l = spec__path_key(p, "friction");
+  spec__path_key(p, "spikes");
+  titop_status st = TITOP_OK;
+  for (int i = 0; i < n && st >= 0; i++) {
+    const cJSON *o = cJSON_GetArrayItem(arr, i);
+    sim_spike *k = &w->spk[w->nsp++];
+    size_t l2 = spec__path_index(p, (size_t)i);
+    st = rd(spec, o, "amplitude", p, &k->amp);
+    if (st >= 0) st = rd(spec, o, "width", p, &k->width);
+    if (st >= 0) st = spec__num_field(spec, o, "angle", 0.0, p, &k->a0);
+    if (st >= 0 && !(k->width > 0.0 && k->width <= 1.0))
+      st = spec__fail(spec, p, TITOP_E_SPEC, "width: a fraction of a revolution in (0, 1] (%g)", k->width);
+    if (st >= 0 && !isfinite(k->a0)) st = spec__fail(spec, p, TITOP_E_SPEC, "angle: not finite");
+    spec__path_pop(p, l2);
+  }
+  spec__path_pop(p, l);
+  return st < 0 ? titop__err_wrap(st, "titop_sim_new") : TITOP_OK;
+}
+
+/* imbalance.harmonics [{order, force, torque, phase}] */
+static titop_status read_harmonics(titop_sim *s, const titop_spec *spec, sim_wheel *w, const cJSON *arr, spec_path *p) {
+  int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : 0;
+  if (n <= 0) return TITOP_OK;
+  (void)s;
+  if (!(w->harm = calloc((size_t)n, sizeof *w->harm))) TITOP_FAIL(TITOP_E_NOMEM, "out of memory");
+  size_t l = spec__path_key(p, "imbalance");
+  spec__path_key(p, "harmonics");
+  titop_status st = TITOP_OK;
+  for (int i = 0; i < n && st >= 0; i++) {
+    const cJSON *o = cJSON_GetArrayItem(arr, i);
+    sim_harm *h = &w->harm[w->nh++];
+    size_t l2 = spec__path_index(p, (size_t)i);
+    st = rd(spec, o, "order", p, &h->h);
+    if (st >= 0) st = rd(spec, o, "force", p, &h->cf);
+    if (st >= 0) st = rd(spec, o, "torque", p, &h->ct);
+    if (st >= 0) st = spec__num_field(spec, o, "phase", 0.0, p, &h->ph);
+    if (st >= 0 && !(h->h > 0.0)) st = spec__fail(spec, p, TITOP_E_SPEC, "order: must be > 0 (%g)", h->h);
+    if (st >= 0 && !isfinite(h->ph)) st = spec__fail(spec, p, TITOP_E_SPEC, "phase: not finite");
+    spec__path_pop(p, l2);
+  }
+  spec__path_pop(p, l);
+  return st < 0 ? titop__err_wrap(st, "titop_sim_new") : TITOP_OK;
 }
 
 titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, size_t rotor, size_t dof, double mass) {
@@ -67,6 +128,8 @@ titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, s
   if (st >= 0) st = rd(spec, im, "dynamic", &p, &w->ud);
   spec__path_pop(&p, l);
   if (st < 0) return st;
+  if ((st = read_spikes(s, spec, w, spec__field(fr, "spikes"), &p)) < 0) return st;
+  if ((st = read_harmonics(s, spec, w, spec__field(im, "harmonics"), &p)) < 0) return st;
   /* e1: the housing's x (or y, when the spin axis is near x) made normal to u */
   const double *u = s->links[rotor].axis;
   double ref[3] = {fabs(u[0]) < 0.9 ? 1.0 : 0.0, fabs(u[0]) < 0.9 ? 0.0 : 1.0, 0.0}, ru = ref[0] * u[0] + ref[1] * u[1];
@@ -101,8 +164,52 @@ void sim__wheel_effects(titop_sim *s) {
   }
 }
 
-/* The generalised force on the rotor: the motor torque u limited, minus the friction at Omega. */
-double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double om) {
+void sim__wheel_free(titop_sim *s) {
+  for (size_t i = 0; i < s->nwheel; i++) {
+    free(s->wheels[i].harm);
+    free(s->wheels[i].spk);
+  }
+  free(s->wheels);
+}
+
+/* The harmonics' wrench on each housing at the rotor angle phi and speed Omega of x (eq.
+ * [sim-rw-harm]), into w->fh; 1 when any acts. Kinematics must be current (the rotor's joint point). */
+int sim__wheel_disturbance(titop_sim *s, const double *x) {
+  int any = 0;
+  if (!(s->effects & TITOP_SIM_EFFECT_WHEEL_HARMONICS)) return 0;
+  for (size_t i = 0; i < s->nwheel; i++) {
+    sim_wheel *w = &s->wheels[i];
+    if (!w->nh) continue;
+    const sim_link *r = &s->links[w->rotor];
+    const double *u = r->axis, *e1 = w->e1, *pt = r->pt;
+    double phi = x[7 + w->dof], om = x[13 + s->ndof + w->dof], o2 = om * om, e2[3], F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+    e2[0] = u[1] * e1[2] - u[2] * e1[1];
+    e2[1] = u[2] * e1[0] - u[0] * e1[2];
+    e2[2] = u[0] * e1[1] - u[1] * e1[0];
+    for (size_t j = 0; j < w->nh; j++) {
+      const sim_harm *h = &w->harm[j];
+      double a = h->h * phi + h->ph, c = cos(a), sn = sin(a);
+      for (int k = 0; k < 3; k++) {
+        double e = c * e1[k] + sn * e2[k];
+        F[k] += h->cf * o2 * e;
+        M[k] += h->ct * o2 * e;
+      }
+    }
+    /* the rotor's axis and e1 are in the housing's coordinates (R0 = I); moved to its origin: M + pt x F */
+    w->fh[0] = F[0];
+    w->fh[1] = F[1];
+    w->fh[2] = F[2];
+    w->fh[3] = M[0] + pt[1] * F[2] - pt[2] * F[1];
+    w->fh[4] = M[1] + pt[2] * F[0] - pt[0] * F[2];
+    w->fh[5] = M[2] + pt[0] * F[1] - pt[1] * F[0];
+    any = 1;
+  }
+  return any;
+}
+
+/* The generalised force on the rotor: the motor torque u limited, minus the friction at Omega and
+ * the spikes met at the rotor angle phi. */
+double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double phi, double om) {
   double t = u;
   if (s->effects & TITOP_SIM_EFFECT_WHEEL_LIMITS) {
     if (w->tmax > 0.0) t = fmax(-w->tmax, fmin(w->tmax, t));
@@ -116,6 +223,12 @@ double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, doubl
       if (w->tst > w->tc) f += sqrt(2.0 * 2.718281828459045) * (w->tst - w->tc) * exp(-0.5 * r * r) * r / sqrt(2.0);
     } else {
       f += w->tc * tanh(om / OMEGA_EPS);
+    }
+    for (size_t j = 0; j < w->nsp; j++) { /* the pulse while (phi - a) mod 2 pi < 2 pi width */
+      const sim_spike *k = &w->spk[j];
+      double a = fmod(phi - k->a0, TWO_PI);
+      if (a < 0.0) a += TWO_PI;
+      if (a < TWO_PI * k->width) f += k->amp * tanh(om / OMEGA_EPS);
     }
     t -= f;
   }
