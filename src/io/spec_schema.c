@@ -399,6 +399,8 @@ static const spec_field F_THRUSTER[] = {
     {"thrust_max", &T_NUMBER, 0, "simulator: maximum thrust, N"},
     {"min_on_time", &T_NUMBER, 0, "simulator: minimum on-time, s"},
     {"min_impulse_bit", &T_NUMBER, 0, "simulator: minimum impulse bit, N s"},
+    {"misalignment", &T_VEC3, 0, "simulator: rotation vector turning the direction, rad (body frame)"},
+    {"delay", &T_NUMBER, 0, "simulator: command-to-valve delay, s (a whole number of steps)"},
     {"isp", &T_NUMBER, 0, "simulator: specific impulse, s"},
     {"resolution", &T_NUMBER, 0, "simulator: thrust resolution, N"},
     {"noise", &T_NUMBER, 0, "simulator: thrust noise density, N/sqrt(Hz)"},

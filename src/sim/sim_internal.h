@@ -105,11 +105,19 @@ typedef struct sim_wheel {
 
 /* A thruster's pulse-width modulation (sim_thr.c): the valve opens at ta with the thrust
  * factor at ka and closes at tb; first-order rise and fall with time constant tau. */
+typedef struct sim_cmd {
+  double t, u; /* a step's time and held command */
+  int start;   /* a modulation period started there */
+} sim_cmd;
 typedef struct sim_thr {
   size_t input;
   double fmax, tmin, mib; /* maximum thrust (N), minimum on-time (s), minimum impulse bit (N s) */
   double ta, tb, ka;
   int pwm;                /* the spec gives thrust_max: modulated */
+  double dir0[3], dirm[3]; /* the direction as specified and misaligned (link coordinates) */
+  double delay, ud;       /* command-to-valve delay (s); the command of t - delay */
+  sim_cmd *ring;          /* delay > 0: the commands of the last delay / step steps */
+  size_t rcap, rn, r0;
 } sim_thr;
 
 /* A sensor's measurement model (sim_sensor.c). */
@@ -163,6 +171,7 @@ struct titop_sim {
   sim_sensor *sens;
   double pwm_period, pwm_quantum, pwm_tau; /* s; 0: the controller period / none / ideal edges */
   long last_pwm;
+  int thr_jump;              /* a delayed thruster's command or schedule changed at this step (CVODE restarts) */
   uint64_t seed;
   int gg, srp;               /* the spec's environment */
   double orb_n, orb_inc, orb_raan, srp_area, srp_cr, srp_cp[3], sun[3];
@@ -210,6 +219,10 @@ titop_status sim__thr_build(titop_sim *s, const titop_spec *spec);
 void sim__thr_schedule(titop_sim *s, double t, double period);
 double sim__thr_force(const titop_sim *s, const sim_thr *th, double t, double u);
 double sim__thr_next_edge(const titop_sim *s, double t0, double t1);
+void sim__thr_effects(titop_sim *s);
+titop_status sim__thr_prepare(titop_sim *s);
+int sim__thr_delay_step(titop_sim *s, double t, double period, int start);
+void sim__thr_free(titop_sim *s);
 
 /* sim_sensor.c */
 titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec);

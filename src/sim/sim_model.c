@@ -666,6 +666,7 @@ titop_status sim__build(titop_sim *s, const titop_spec *spec, size_t n, const ch
     if (cJSON_IsNumber(seed) && seed->valuedouble >= 0.0) s->seed = (uint64_t)seed->valuedouble;
     sim__sensor_reset(s);
     sim__wheel_effects(s);
+    sim__thr_effects(s);
   }
   free(c.entry);
   return st;

@@ -123,6 +123,7 @@ static titop_status sample(titop_sim *s, size_t kctl, size_t krec, size_t kpwm) 
     s->last_ctl = k;
     if ((st = control(s)) < 0) return st;
   }
+  if (s->nthr && sim__thr_delay_step(s, s->t, (double)kpwm * s->step, kpwm && s->kstep % kpwm == 0)) s->thr_jump = 1;
   if (s->nthr && kpwm && s->kstep % kpwm == 0 && s->last_pwm != k) {
     s->last_pwm = k;
     sim__thr_schedule(s, s->t, (double)kpwm * s->step);
@@ -214,7 +215,7 @@ void titop_sim_free(titop_sim *s) {
   free(s->hu);
   free(s->hy);
   sim__wheel_free(s);
-  free(s->thrs);
+  sim__thr_free(s);
   sim__sensor_free(s);
   free(s->ueff);
   free(s->xs);
@@ -417,13 +418,14 @@ titop_status titop_sim_run(titop_sim *s, double duration) {
   if (!kpwm) TITOP_FAIL(TITOP_E_ARG, "the PWM period %g s is not a whole number of steps of %g s", s->pwm_period, s->step);
   titop_status st = TITOP_OK;
   if (s->method == TITOP_SIM_RK4 && nsteps && (st = rk4_stable(s)) < 0) return st;
-  if ((st = sim__sensor_prepare(s)) < 0) return st;
+  if ((st = sim__sensor_prepare(s)) < 0 || (st = sim__thr_prepare(s)) < 0) return st;
   int reinit = 1;
   for (size_t k = 0; k < nsteps; k++) {
     long before = s->last_ctl, pbefore = s->last_pwm;
     if ((st = sample(s, kctl, krec, kpwm)) < 0) break;
     double t = s->t, tend = s->t0 + (double)(s->kstep + 1) * s->step;
-    if (s->last_ctl != before || s->last_pwm != pbefore) reinit = 1; /* the commands jumped: restart CVODE */
+    if (s->last_ctl != before || s->last_pwm != pbefore || s->thr_jump) reinit = 1; /* the commands jumped: restart CVODE */
+    s->thr_jump = 0;
     int split = 0;
     while (t < tend) { /* sub-steps ended by the thrusters' valve closings (events, sim_thr.c) */
       double te = sim__thr_next_edge(s, t, tend);
@@ -621,6 +623,7 @@ titop_status titop_sim_set_effects(titop_sim *s, unsigned mask) {
   if (mask & ~TITOP_SIM_EFFECT_ALL) TITOP_FAIL(TITOP_E_ARG, "mask = 0x%x has bits outside TITOP_SIM_EFFECT_ALL (0x%x)", mask, TITOP_SIM_EFFECT_ALL);
   s->effects = mask;
   sim__wheel_effects(s);
+  sim__thr_effects(s);
   sim__cvode_free(s); /* the right-hand side changed */
   return TITOP_OK;
 }

@@ -275,9 +275,12 @@ static void test_errors(void **state) {
       " \"thrusters\": [{\"name\": \"T\", \"body\": \"bus\", \"position\": [0, 0, 0], \"direction\": [1, 0, 0],"
       " \"thrust_max\": -1}]}",
       "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 5, \"inertia\": [1, 1, 1]}],"
-      " \"sensors\": [{\"name\": \"S\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": [0, 0, 0], \"delay\": -0.1}]}"};
-  static const char *const culprit[] = {"sensors[0].noise.arw", "rate", "thrusters[0]", "sensors[0]: delay"};
-  for (int i = 0; i < 4; i++) {
+      " \"sensors\": [{\"name\": \"S\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": [0, 0, 0], \"delay\": -0.1}]}",
+      "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 5, \"inertia\": [1, 1, 1]}],"
+      " \"thrusters\": [{\"name\": \"T\", \"body\": \"bus\", \"position\": [0, 0, 0], \"direction\": [1, 0, 0],"
+      " \"delay\": -1}]}"};
+  static const char *const culprit[] = {"sensors[0].noise.arw", "rate", "thrusters[0]", "sensors[0]: delay", "thrusters[0]: delay"};
+  for (int i = 0; i < 5; i++) {
     titop_spec *spec = NULL;
     if (titop_spec_read_string(bad[i], strlen(bad[i]), "bad.json", &spec) < 0) fail_msg("%s", titop_errmsg());
     assert_int_equal(titop_sim_new(spec, 0, NULL, NULL, &sim), TITOP_E_SPEC);

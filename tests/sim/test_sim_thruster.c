@@ -23,6 +23,15 @@
  *     CVODE (rtol 1e-12), stopped and restarted at every edge: 1e-10.
  *  4. with TITOP_SIM_EFFECT_THRUSTER_PWM off the command is the force (the LFT's input): P = sum u_k 0.1;
  *     the linearisation takes a modulated thruster's mean thrust u (its B column is the force's).
+ *  5. Command-to-valve delay d [sim-thr-err] (a pure delay): every pulse of the train starts at
+ *     t_k + d, so P(t) is the undelayed closed form at t - d (0 before d): the modulated train with
+ *     ideal edges (d = 30 steps of 1 ms; RK4 and CVODE), with the lag (d = 60 steps of 0.5 ms), and
+ *     the unmodulated thruster (the force command itself, delayed): the tolerances of 1-4. A delay
+ *     that is not a whole number of steps is refused at the run, a negative one by the spec.
+ *  6. Misalignment: a thruster at r = (0.5, 0.2, -0.1) along x turned by the rotation vector
+ *     a = (0.01, -0.02, 0.03) rad, bus at rest: m v' = F d', J w' = r x F d' with d' = exp([a]x) d, the
+ *     matrix exponential summed as its Taylor series here (not Rodrigues' formula of the library):
+ *     1e-14; with TITOP_SIM_EFFECT_THRUSTER_ERRORS off, d itself.
  */
 #include <math.h>
 #include <setjmp.h>
@@ -91,10 +100,11 @@ static double kappa_integral(double t, double q, double tau) {
   return acc;
 }
 
-static void run_train_m(titop_sim_method method, double step, double q, double tau, double extra, double tol,
-                        const char *label, unsigned mask) {
+/* The train on the thruster of text (pwm: it has thrust_max), delayed by delay when the errors are on. */
+static void run_train_x(titop_sim_method method, double step, double q, double tau, double extra, double tol,
+                        const char *label, unsigned mask, const char *text, int pwm, double delay) {
   titop_spec *spec = NULL;
-  if (titop_spec_read_string(SPEC, strlen(SPEC), "thr.json", &spec) < 0) fail_msg("%s", titop_errmsg());
+  if (titop_spec_read_string(text, strlen(text), "thr.json", &spec) < 0) fail_msg("%s", titop_errmsg());
   titop_sim *sim = NULL;
   if (titop_sim_new(spec, 0, NULL, NULL, &sim) < 0) fail_msg("%s", titop_errmsg());
   assert_int_equal(titop_sim_set_effects(sim, mask), TITOP_OK);
@@ -111,12 +121,13 @@ static void run_train_m(titop_sim_method method, double step, double q, double t
   titop_sim_history(sim, TITOP_SIM_TIME, &ht, &n1, &ns);
   size_t iv;
   assert_int_equal(titop_sim_find(sim, TITOP_CHAN_STATE, "bus.vx", &iv), TITOP_OK);
-  double worst = 0.0, total = 0.0, ptot = 0.0;
-  for (int k = 0; k < NTRAIN; k++) total += mask ? F * on_time(TRAIN[k], q) : TRAIN[k] * 0.1;
+  double worst = 0.0, total = 0.0, ptot = 0.0, d = (mask & TITOP_SIM_EFFECT_THRUSTER_ERRORS) ? delay : 0.0;
+  int mod = pwm && (mask & TITOP_SIM_EFFECT_THRUSTER_PWM);
+  for (int k = 0; k < NTRAIN; k++) total += mod ? F * on_time(TRAIN[k], q) : TRAIN[k] * 0.1;
   for (size_t j = 0; j < ns; j++) {
-    double want = mask ? F * kappa_integral(ht[j], q, tau) : 0.0;
-    if (!mask)
-      for (int k = 0; k < NTRAIN; k++) want += TRAIN[k] * fmax(0.0, fmin(0.1, ht[j] - 0.1 * k));
+    double ts = ht[j] - d, want = mod ? F * kappa_integral(ts, q, tau) : 0.0;
+    if (!mod)
+      for (int k = 0; k < NTRAIN; k++) want += TRAIN[k] * fmax(0.0, fmin(0.1, ts - 0.1 * k));
     worst = fmax(worst, fabs(100.0 * hx[iv + nx * j] - want) / total);
   }
   ptot = 100.0 * hx[iv + nx * (ns - 1)];
@@ -126,6 +137,11 @@ static void run_train_m(titop_sim_method method, double step, double q, double t
   assert_true(fabs(ptot - total) / total < tol); /* after the tail (the lag: RK4 error on the exponentials) */
   titop_sim_free(sim);
   titop_spec_free(spec);
+}
+
+static void run_train_m(titop_sim_method method, double step, double q, double tau, double extra, double tol,
+                        const char *label, unsigned mask) {
+  run_train_x(method, step, q, tau, extra, tol, label, mask, SPEC, 1, 0.0);
 }
 
 static void run_train(double step, double q, double tau, double extra, double tol, const char *label, unsigned mask) {
@@ -156,6 +172,87 @@ static void test_pwm_off(void **state) {
   run_train(1e-3, 0.0, 0.0, 0.2, 1e-12, "PWM off (force command)", 0);
 }
 
+static const char *const SPEC_DELAY =
+    "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 100, \"inertia\": [10, 12, 14]}],\n"
+    " \"thrusters\": [{\"name\": \"THR\", \"body\": \"bus\", \"position\": [0, 0, 0], \"direction\": [1, 0, 0],\n"
+    "   \"thrust_max\": 0.9, \"min_on_time\": 0.02, \"min_impulse_bit\": 0.018, \"delay\": 0.03}]}\n";
+static const char *const SPEC_DELAY_FORCE =
+    "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 100, \"inertia\": [10, 12, 14]}],\n"
+    " \"thrusters\": [{\"name\": \"THR\", \"body\": \"bus\", \"position\": [0, 0, 0], \"direction\": [1, 0, 0],\n"
+    "   \"delay\": 0.03}]}\n";
+
+static void test_delay(void **state) {
+  (void)state;
+  const unsigned all = TITOP_SIM_EFFECT_ALL;
+  run_train_x(TITOP_SIM_RK4, 1e-3, 0.0, 0.0, 0.25, 1e-12, "delay 30 ms, ideal edges", all, SPEC_DELAY, 1, 0.03);
+  run_train_x(TITOP_SIM_CVODE, 1e-3, 0.0, 0.0, 0.25, 1e-10, "delay 30 ms, CVODE", all, SPEC_DELAY, 1, 0.03);
+  run_train_x(TITOP_SIM_RK4, 5e-4, 0.0, 5e-3, 0.55, 1e-9, "delay 30 ms, lag 5 ms, dt 0.5 ms", all, SPEC_DELAY, 1, 0.03);
+  run_train_x(TITOP_SIM_RK4, 1e-3, 0.0, 0.0, 0.25, 1e-12, "delay 30 ms, force command", all, SPEC_DELAY_FORCE, 0, 0.03);
+  run_train_x(TITOP_SIM_RK4, 1e-3, 0.0, 0.0, 0.25, 1e-12, "delay off (errors bit clear)",
+              all & ~TITOP_SIM_EFFECT_THRUSTER_ERRORS, SPEC_DELAY, 1, 0.03);
+  /* not a whole number of steps */
+  titop_spec *spec = NULL;
+  if (titop_spec_read_string(SPEC_DELAY, strlen(SPEC_DELAY), "thr.json", &spec) < 0) fail_msg("%s", titop_errmsg());
+  titop_sim *sim = NULL;
+  if (titop_sim_new(spec, 0, NULL, NULL, &sim) < 0) fail_msg("%s", titop_errmsg());
+  assert_int_equal(titop_sim_set_method(sim, TITOP_SIM_RK4, 7e-3, 0, 0), TITOP_OK);
+  assert_int_equal(titop_sim_run(sim, 0.07), TITOP_E_ARG);
+  print_message("%s\n", titop_errmsg());
+  assert_non_null(strstr(titop_errmsg(), "thruster 'THR': delay"));
+  titop_sim_free(sim);
+  titop_spec_free(spec);
+}
+
+/* exp([a]x) by its Taylor series (30 terms: |a| = 0.04, the remainder below 1e-60). */
+static void expm_skew(const double a[3], double r[9]) {
+  double k[9] = {0, a[2], -a[1], -a[2], 0, a[0], a[1], -a[0], 0}, term[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, nt[9];
+  memcpy(r, term, sizeof term);
+  for (int n = 1; n < 30; n++) {
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) nt[i + 3 * j] = (term[i] * k[3 * j] + term[i + 3] * k[1 + 3 * j] + term[i + 6] * k[2 + 3 * j]) / n;
+    memcpy(term, nt, sizeof nt);
+    for (int i = 0; i < 9; i++) r[i] += term[i];
+  }
+}
+
+static void test_misalignment(void **state) {
+  (void)state;
+  static const char *const text =
+      "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 100, \"inertia\": [10, 12, 14]}],\n"
+      " \"thrusters\": [{\"name\": \"TM\", \"body\": \"bus\", \"position\": [0.5, 0.2, -0.1], \"direction\": [1, 0, 0],\n"
+      "   \"misalignment\": [0.01, -0.02, 0.03]}]}\n";
+  const double a[3] = {0.01, -0.02, 0.03}, r[3] = {0.5, 0.2, -0.1}, J[3] = {10, 12, 14}, f = 2.0;
+  titop_spec *spec = NULL;
+  if (titop_spec_read_string(text, strlen(text), "thr.json", &spec) < 0) fail_msg("%s", titop_errmsg());
+  titop_sim *sim = NULL;
+  if (titop_sim_new(spec, 0, NULL, NULL, &sim) < 0) fail_msg("%s", titop_errmsg());
+  titop_spec_free(spec);
+  size_t nx, nu, iv, iw;
+  titop_sim_dims(sim, &nx, &nu, NULL);
+  assert_int_equal(titop_sim_find(sim, TITOP_CHAN_STATE, "bus.vx", &iv), TITOP_OK);
+  assert_int_equal(titop_sim_find(sim, TITOP_CHAN_STATE, "bus.wx", &iw), TITOP_OK);
+  double *x = calloc(nx, sizeof *x), *dx = calloc(nx, sizeof *dx), *u = calloc(nu, sizeof *u), e[9];
+  expm_skew(a, e);
+  for (int on = 1; on >= 0; on--) {
+    assert_int_equal(titop_sim_set_effects(sim, on ? TITOP_SIM_EFFECT_ALL : 0), TITOP_OK);
+    titop_sim_get_state(sim, nx, x);
+    size_t it;
+    assert_int_equal(titop_sim_find(sim, TITOP_CHAN_INPUT, "TM", &it), TITOP_OK);
+    u[it] = f;
+    if (titop_sim_deriv(sim, 0.0, x, u, dx) < 0) fail_msg("%s", titop_errmsg());
+    double d[3] = {on ? e[0] : 1.0, on ? e[1] : 0.0, on ? e[2] : 0.0}, fv[3] = {f * d[0], f * d[1], f * d[2]};
+    double mv[3] = {r[1] * fv[2] - r[2] * fv[1], r[2] * fv[0] - r[0] * fv[2], r[0] * fv[1] - r[1] * fv[0]}, err = 0.0;
+    for (int c = 0; c < 3; c++) err = fmax(err, fmax(fabs(100.0 * dx[iv + c] - fv[c]), fabs(J[c] * dx[iw + c] - mv[c])) / f);
+    print_message("misalignment %s: m v' = F d', J w' = r x F d' to %.2e of F (d' = [%.6f %.6f %.6f])\n", on ? "on" : "off",
+                  err, d[0], d[1], d[2]);
+    assert_true(err < 1e-14);
+  }
+  free(x);
+  free(dx);
+  free(u);
+  titop_sim_free(sim);
+}
+
 static void test_errors(void **state) {
   (void)state;
   titop_spec *spec = NULL;
@@ -180,7 +277,7 @@ static void test_errors(void **state) {
   assert_int_equal(titop_sim_find(sim, TITOP_CHAN_INPUT, "THR", &ithr2), TITOP_OK);
   assert_true(fabs(TITOP_MAT(&b, ivx, ithr2) - 0.01) < 1e-12);
   titop_ss_free(g);
-  assert_int_equal(titop_sim_set_effects(sim, 0x100u), TITOP_E_ARG);
+  assert_int_equal(titop_sim_set_effects(sim, TITOP_SIM_EFFECT_ALL + 1u), TITOP_E_ARG);
   assert_non_null(strstr(titop_errmsg(), "mask"));
   titop_sim_free(sim);
   titop_spec_free(spec);
@@ -189,7 +286,8 @@ static void test_errors(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ideal_edges), cmocka_unit_test(test_quantised), cmocka_unit_test(test_lag),
-      cmocka_unit_test(test_pwm_off),     cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_pwm_off),     cmocka_unit_test(test_delay),     cmocka_unit_test(test_misalignment),
+      cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
