@@ -283,7 +283,8 @@ TITOP_API void titop_sim_plugin_free(titop_sim_plugin *p);
  *   titop_sim_set_sun(S, dir)                                          Sun direction (inertial)
  *   titop_sim_env_wrench(S, t, x, f)                                   environment wrench on the root
  * Every effect comes from the spec (simulation.orbit and environment; a wheel's torque_max,
- * speed_max, friction (and its spikes), imbalance (and its harmonics); a thruster's thrust_max, min_on_time, min_impulse_bit, misalignment, delay; a
+ * speed_max, friction (and its spikes), imbalance (and its harmonics); a thruster's thrust_max, min_on_time, min_impulse_bit, misalignment, delay; a joint's rate, profile,
+ * step_angle, microsteps, disturbance_amplitude, harmonics; a
  * sensor's rate, delay and noise) and is on by default where the spec gives it; the mask switches whole
  * families off, e.g. for the linearisation against the LFT (which has none of them). */
 
@@ -297,7 +298,8 @@ TITOP_API void titop_sim_plugin_free(titop_sim_plugin *p);
 #define TITOP_SIM_EFFECT_SENSORS 0x40u          /* sampling, zero-order hold, latency, noise, quantisation */
 #define TITOP_SIM_EFFECT_WHEEL_HARMONICS 0x80u  /* empirical harmonic forces and torques C_i Omega^2 at h_i Omega */
 #define TITOP_SIM_EFFECT_THRUSTER_ERRORS 0x100u /* nozzle misalignment, command-to-valve delay */
-#define TITOP_SIM_EFFECT_ALL 0x1ffu
+#define TITOP_SIM_EFFECT_SADM 0x200u            /* array drive: commanded rate profile, microstep torque ripple */
+#define TITOP_SIM_EFFECT_ALL 0x3ffu
 
 /* titop_sim_set_effects -- switch the non-ideal effect families on or off.
  * Purpose:   the model of docs/simulator.md section 10: with mask 0 the simulator is the ideal model

@@ -11,7 +11,7 @@ from .spec import Spec
 RK4, CVODE = 0, 1
 EFFECT_GRAVITY_GRADIENT, EFFECT_SRP, EFFECT_WHEEL_LIMITS, EFFECT_WHEEL_FRICTION = 0x01, 0x02, 0x04, 0x08
 EFFECT_WHEEL_IMBALANCE, EFFECT_THRUSTER_PWM, EFFECT_SENSORS, EFFECT_WHEEL_HARMONICS = 0x10, 0x20, 0x40, 0x80
-EFFECT_THRUSTER_ERRORS, EFFECT_ALL = 0x100, 0x1FF
+EFFECT_THRUSTER_ERRORS, EFFECT_SADM, EFFECT_ALL = 0x100, 0x200, 0x3FF
 _SERIES = {"t": 0, "x": 1, "states": 1, "y": 2, "outputs": 2, "u": 3, "inputs": 3}
 _c_double_p = ctypes.POINTER(ctypes.c_double)
 # titop_sim_controller_fn: status (void *user, double t, size_t ny, const double *y, size_t nu, double *u)

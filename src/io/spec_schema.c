@@ -93,6 +93,7 @@ static const spec_type T_PORTS = MAP(&T_VEC3, "child ports by name: their points
 
 /* ---- joints ---------------------------------------------------------------------------- */
 
+static const spec_type T_PROFILE = ARRAY(&T_VEC2, "[time, rate] pairs, s and rad/s");
 static const spec_field F_JOINT[] = {
     {"axis", &T_VEC3, REQ, "joint axis in the body frame (normalised)"},
     {"mode", &T_JOINT_MODE, REQ, "locked, free, torque (motor torque input) or driven (angle profile input)"},
@@ -105,10 +106,11 @@ static const spec_field F_JOINT[] = {
     {"gear_ratio", &T_NUMBER, 0, "gear ratio N (default 1)"},
     {"disturbance", &T_BOOL, 0, "a disturbance-torque input on the axis (microstepping harmonics)"},
     {"rate", &T_NUMBER, 0, "simulator: commanded rate, rad/s"},
+    {"profile", &T_PROFILE, 0, "simulator: commanded rate r_i from time t_i on, [[t_i, r_i], ...]"},
     {"step_angle", &T_NUMBER, 0, "simulator: output step of the stepper drive, rad"},
     {"microsteps", &T_INT, 0, "simulator: microsteps per step"},
     {"disturbance_amplitude", &T_NUMBER, 0, "simulator: harmonic torque amplitude, N m"},
-    {"harmonics", &T_NUMS, 0, "simulator: harmonic orders of the step frequency"},
+    {"harmonics", &T_NUMS, 0, "simulator: harmonic orders of the microstep frequency rate microsteps / step_angle"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};
 static const spec_type T_JOINT = OBJECT(F_JOINT, "a revolute joint between the body and its parent");

@@ -342,9 +342,9 @@ static void mass_column(titop_sim *s, size_t k, double *col) {
 
 /* ---- the state derivative ----------------------------------------------------------------------- */
 
-/* Applied generalised forces: springs, dampers, modal stiffness and damping, isolators, and the
- * commands acting on dofs (eq. (S6)). */
-static void applied(const titop_sim *s, const double *x, const double *u, double *q) {
+/* Applied generalised forces at t: springs, dampers, modal stiffness and damping, isolators, the
+ * commands acting on dofs (eq. (S6)), the wheels' and the array drives' effects. */
+static void applied(const titop_sim *s, double t, const double *x, const double *u, double *q) {
   size_t nd = s->ndof;
   const double *qd = x + 7, *ud = x + 13 + nd;
   memset(q, 0, s->n * sizeof *q);
@@ -367,6 +367,7 @@ static void applied(const titop_sim *s, const double *x, const double *u, double
     const sim_wheel *w = &s->wheels[i];
     q[6 + w->dof] += sim__wheel_torque(s, w, w->input == SIZE_MAX ? 0.0 : u[w->input], qd[w->dof], ud[w->dof]);
   }
+  for (size_t i = 0; i < s->nsadm; i++) q[6 + s->sadms[i].dof] += sim__sadm_torque(s, &s->sadms[i], t); /* sim_sadm.c */
 }
 
 /* The commands as applied at t: the thrusters' modulated thrust (sim_thr.c); the others as given. */
@@ -397,7 +398,7 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
     return titop__err_set(TITOP_E_NOTSPD, "titop_sim", "mass matrix not positive definite at t = %.9g (pivot of '%s')", t,
                           s->xnames[7 + nd + (size_t)info - 1]);
   if (info < 0) return titop__err_set(TITOP_E_LAPACK, "titop_sim", "dpotrf: argument %d", (int)-info);
-  applied(s, x, u, s->rhs);
+  applied(s, t, x, u, s->rhs);
   for (size_t i = 0; i < n; i++) s->rhs[i] -= s->tau[i];
   LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, 1, s->M, (lapack_int)n, s->rhs, (lapack_int)n);
   /* kinematic equations (S1): r' = A(q) v, q' = q (x) [0; w] / 2, positions' = speeds */

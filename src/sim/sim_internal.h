@@ -120,6 +120,17 @@ typedef struct sim_thr {
   size_t rcap, rn, r0;
 } sim_thr;
 
+/* A solar-array drive: a stepper commanded at a rate profile behind the joint's spring (sim_sadm.c). */
+typedef struct sim_sadm {
+  size_t dof;          /* the joint's dof (SD_JOINT) */
+  double r0;           /* the rate before the first profile time (rad/s) */
+  size_t nseg;         /* profile: rate rs[i] from time ts[i] on */
+  double *ts, *rs;
+  double delta, amp;   /* microstep angle (rad, 0: no ripple), ripple amplitude (N m) */
+  size_t nh;           /* ripple orders h[k] of the microstep frequency */
+  double *h;
+} sim_sadm;
+
 /* A sensor's measurement model (sim_sensor.c). */
 typedef struct sim_sensor {
   size_t mount, out0, nout; /* its outputs out0 .. out0 + nout - 1 */
@@ -169,6 +180,8 @@ struct titop_sim {
   sim_wheel *wheels;
   sim_thr *thrs;
   sim_sensor *sens;
+  size_t nsadm;
+  sim_sadm *sadms;
   double pwm_period, pwm_quantum, pwm_tau; /* s; 0: the controller period / none / ideal edges */
   long last_pwm;
   int thr_jump;              /* a delayed thruster's command or schedule changed at this step (CVODE restarts) */
@@ -223,6 +236,11 @@ void sim__thr_effects(titop_sim *s);
 titop_status sim__thr_prepare(titop_sim *s);
 int sim__thr_delay_step(titop_sim *s, double t, double period, int start);
 void sim__thr_free(titop_sim *s);
+
+/* sim_sadm.c */
+titop_status sim__sadm_add(titop_sim *s, const titop_spec *spec, size_t body, size_t dof);
+double sim__sadm_torque(const titop_sim *s, const sim_sadm *a, double t);
+void sim__sadm_free(titop_sim *s);
 
 /* sim_sensor.c */
 titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec);

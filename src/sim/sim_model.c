@@ -398,7 +398,7 @@ static titop_status build_joint(const ctx *c, size_t b, size_t l) {
   s->dofs[d].c = cd;
   s->dofs[d].ref = ref;
   s->dofs[d].extra = js->gear_ratio * js->gear_ratio * jm;
-  return TITOP_OK;
+  return sim__sadm_add(s, c->spec, b, d); /* a stepper drive's rate profile and ripple (sim_sadm.c) */
 }
 
 /* Body b attached at (parent link pl, point pt), or the root (pl = SIZE_MAX). */

@@ -217,6 +217,7 @@ void titop_sim_free(titop_sim *s) {
   sim__wheel_free(s);
   sim__thr_free(s);
   sim__sensor_free(s);
+  sim__sadm_free(s);
   free(s->ueff);
   free(s->xs);
   free(s);
