@@ -282,6 +282,34 @@ static titop_status build_isolator(const ctx *c, size_t b, size_t first) {
   return rigid_props(c, nm, &is->mass, is->cog, is->inertia, is->center, s->links[prev].Isp);
 }
 
+/* Proof-mass actuator: the base is the (massless) first link; the proof mass m a point mass on a
+ * prismatic joint along n at G, on its spring k and damper c, with the actuator force f between them
+ * (the command <b>.f, a generalised force on the coordinate: its reaction acts on the base). Its state
+ * is one unnumbered slosh-like coordinate <b>.x, <b>.dx, the LFT's names (titop_body_new_pma). */
+static titop_status build_pma(const ctx *c, size_t b, size_t first) {
+  titop_sim *s = c->s;
+  const titop_pma_spec *ps = &spec__elem(c->spec, b)->pma;
+  const char *nm = c->spec->bodies[b].name;
+  double m, k, cd, z[9] = {0}, o[3] = {0, 0, 0};
+  titop_status st = qv(c, &ps->mass, nm, "mass", &m);
+  if (st >= 0) st = qv(c, &ps->stiffness, nm, "stiffness", &k);
+  if (st >= 0) st = qv(c, &ps->damping, nm, "damping", &cd);
+  if (st < 0) return st;
+  size_t l, d;
+  if ((st = add_link(s, first, b, &l)) < 0) return st;
+  sim_link *lk = &s->links[l];
+  lk->jtype = SJ_PRISMATIC;
+  memcpy(lk->axis, ps->axis, sizeof lk->axis);
+  for (int a = 0; a < 3; a++) lk->p[a] = ps->point[a] - ps->parent[a];
+  rigid_inertia(m, o, z, lk->Isp);
+  if ((st = add_dof(s, SD_SLOSH, l, &d)) < 0) return st;
+  s->links[l].dof = d;
+  s->dofs[d].k = k;
+  s->dofs[d].c = cd;
+  s->dofs[d].icoord = SIZE_MAX; /* unnumbered, and commanded */
+  return TITOP_OK;
+}
+
 /* Tank: the fixed liquid on the first link, each sloshing mass a point mass on a prismatic joint
  * along e_i at S_i with its spring (k_i, or m_i a0 / l_i for a pendulum mode) and damper. */
 static titop_status build_tank(const ctx *c, size_t b, size_t first) {
@@ -449,7 +477,8 @@ static titop_status build_body(ctx *c, size_t b, size_t pl, const double pt[3]) 
     case SPEC_ISOLATOR: st = build_isolator(c, b, l); break;
     case SPEC_WHEEL: st = build_wheel(c, b, l); break;
     case SPEC_TANK: st = build_tank(c, b, l); break;
-    default: TITOP_FAIL(TITOP_E_MISUSE, "body '%s': a proof-mass actuator is not modelled by the simulator yet", nm);
+    case SPEC_PMA: st = build_pma(c, b, l); break;
+    default: TITOP_FAIL(TITOP_E_MISUSE, "body '%s': an element the simulator does not model", nm);
   }
   if (st < 0) return st;
   if (e->has_joint && (st = build_joint(c, b, l)) < 0) return st;
@@ -499,7 +528,15 @@ static titop_status make_names(ctx *c) {
       case SD_JOINT: snprintf(p1, sizeof p1, "joint.q"); snprintf(p2, sizeof p2, "joint.dq"); break;
       case SD_ISO: snprintf(p1, sizeof p1, "delta%zu", df->icoord + 1); snprintf(p2, sizeof p2, "ddelta%zu", df->icoord + 1); break;
       case SD_ROTOR: snprintf(p1, sizeof p1, "phi"); snprintf(p2, sizeof p2, "Omega"); break;
-      case SD_SLOSH: snprintf(p1, sizeof p1, "x%zu", df->icoord + 1); snprintf(p2, sizeof p2, "dx%zu", df->icoord + 1); break;
+      case SD_SLOSH:
+        if (df->icoord == SIZE_MAX) { /* a proof-mass actuator */
+          snprintf(p1, sizeof p1, "x");
+          snprintf(p2, sizeof p2, "dx");
+        } else {
+          snprintf(p1, sizeof p1, "x%zu", df->icoord + 1);
+          snprintf(p2, sizeof p2, "dx%zu", df->icoord + 1);
+        }
+        break;
       default: {
         size_t k = d - s->links[df->link].mdof + 1;
         snprintf(p1, sizeof p1, "eta%zu", k);
@@ -525,7 +562,9 @@ static titop_status make_names(ctx *c) {
     memset(&in, 0, sizeof in);
     in.kind = SI_DOF;
     in.dof = d;
-    if ((s->dofs[d].kind == SD_ROTOR || (joint && js->mode == TITOP_JOINT_TORQUE)) && (st = add_input(s, &in)) < 0) return st;
+    int pma = s->dofs[d].kind == SD_SLOSH && s->dofs[d].icoord == SIZE_MAX;
+    if ((s->dofs[d].kind == SD_ROTOR || pma || (joint && js->mode == TITOP_JOINT_TORQUE)) && (st = add_input(s, &in)) < 0)
+      return st;
     in.comp = 1; /* the SADM disturbance torque, on the same axis */
     if (joint && js->disturbance && (st = add_input(s, &in)) < 0) return st;
   }
@@ -545,8 +584,8 @@ static titop_status make_names(ctx *c) {
     if (ip->kind == SI_WRENCH)
       st = set_name(&s->unames[i], "%s.P.%s", root, wr[ip->comp]);
     else if (ip->kind == SI_DOF)
-      st = set_name(&s->unames[i], s->dofs[ip->dof].kind == SD_ROTOR ? "%s.Tm" : ip->comp ? "%s.joint.Td" : "%s.joint.T",
-                    sp->bodies[s->links[s->dofs[ip->dof].link].body].name, "");
+      st = set_name(&s->unames[i], s->dofs[ip->dof].kind == SD_ROTOR ? "%s.Tm" : s->dofs[ip->dof].kind == SD_SLOSH ? "%s.f"
+                    : ip->comp ? "%s.joint.Td" : "%s.joint.T", sp->bodies[s->links[s->dofs[ip->dof].link].body].name, "");
     else {
       while (!sp->mounts[tk].thruster) tk++;
       st = set_name(&s->unames[i], "%s%s", sp->mounts[tk++].name, "");

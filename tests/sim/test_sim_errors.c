@@ -48,13 +48,15 @@ static void test_new_errors(void **state) {
   titop_sim_free(sim);
   titop_sim_free(NULL);
   titop_spec_free(spec);
-  /* bodies the simulator does not model yet, named */
+  /* a proof-mass actuator, once refused (TITOP_E_MISUSE), is modelled now (tests/sim/test_sim_pma.c): it builds */
   const char *pma = "{\"titop\": 1, \"bodies\": [{\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 10, \"inertia\": [1, 1, 1],"
                     " \"ports\": {\"p\": [0, 0, 0]}}, {\"name\": \"pm\", \"type\": \"pma\", \"parent\": \"bus\", \"port\": \"p\","
                     " \"point\": [0, 0, 0.1], \"axis\": [0, 0, 1], \"mass\": 1, \"stiffness\": 100}]}";
   spec = spec_of(pma);
-  expect(titop_sim_new(spec, 0, NULL, NULL, &sim), TITOP_E_MISUSE, "'pm'");
-  assert_null(sim);
+  expect(titop_sim_new(spec, 0, NULL, NULL, &sim), TITOP_OK, NULL);
+  size_t ipm;
+  assert_int_equal(titop_sim_find(sim, TITOP_CHAN_INPUT, "pm.f", &ipm), TITOP_OK);
+  titop_sim_free(sim);
   titop_spec_free(spec);
 }
 
