@@ -155,8 +155,9 @@ TITOP_API titop_status titop_sim_get_state(const titop_sim *sim, size_t n, doubl
 /* ---- operations ------------------------------------------------------------------------- */
 
 /* titop_sim_deriv -- dx = f(t, x, u), the equations of motion (docs/simulator.md eq. (S1)-(S6)), with the
- *            non-ideal effects in force (section 10: environment, wheel limits and friction, imbalance,
- *            the thrusters' modulated thrust at t).
+ *            non-ideal effects in force (section 10: environment, wheel limits, friction and spikes,
+ *            imbalance and harmonics, the thrusters' modulated thrust at t, a delayed thruster's command
+ *            in flight, the array drives' commanded angle and ripple at t).
  * Arguments: t [in] s; x [in] nx; u [in] nu commands (NULL: the held commands); dx [out] nx.
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_NOTSPD (mass matrix not positive definite at x);
  *            TITOP_E_NONFINITE (x or u).
@@ -306,10 +307,13 @@ TITOP_API void titop_sim_plugin_free(titop_sim_plugin *p);
  *            of sections 2-5 (the LFT's physics); each bit adds its family where the spec gives it.
  * Arguments: mask [in] an OR of TITOP_SIM_EFFECT_* (default TITOP_SIM_EFFECT_ALL).
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (a bit outside TITOP_SIM_EFFECT_ALL).
- * Method:    the imbalance changes the rotors' spatial inertia at once; the others act in
- *            titop_sim_deriv and the run loop. The RK4 stability limit found at the first run is kept.
- * Cost:      O(number of wheels).
- * Verified:  tests/sim/test_sim_lft.c (mask 0 on the SPCM), tests/sim/test_sim_wheel.c, test_sim_env.c. */
+ * Method:    the imbalance changes the rotors' spatial inertia at once, the thruster errors their
+ *            directions; the others act in titop_sim_deriv and the run loop (docs/simulator.md 10.1-10.5).
+ *            The RK4 stability limit found at the first run is kept.
+ * Cost:      O(number of wheels and thrusters).
+ * Verified:  tests/sim/test_sim_lft.c (mask 0 on the SPCM), tests/sim/test_sim_wheel.c (harmonics, spikes),
+ *            test_sim_env.c, test_sim_thruster.c (delay, misalignment), test_sim_sensor.c (latency),
+ *            test_sim_sadm.c. */
 TITOP_API titop_status titop_sim_set_effects(titop_sim *sim, unsigned mask);
 /* titop_sim_get_effects -- the mask in force. Returns TITOP_OK; TITOP_E_NULL. Verified: tests/sim/test_sim_sensor.c. */
 TITOP_API titop_status titop_sim_get_effects(const titop_sim *sim, unsigned *mask);
@@ -320,7 +324,8 @@ TITOP_API titop_status titop_sim_get_effects(const titop_sim *sim, unsigned *mas
  * Arguments: seed [in] any value (default the spec's simulation.seed, else 0).
  * Returns:   TITOP_OK; TITOP_E_NULL.
  * Method:    the random-walk and Gauss-Markov biases restart from their initial draws, the held
- *            measurements are dropped (the next sample is taken at the next sampling instant).
+ *            measurements and the delay lines of the sensors' latency are dropped (the next sample is
+ *            taken at the next sampling instant).
  * Verified:  tests/sim/test_sim_sensor.c (same seed bit-identical; another seed changes the noisy
  *            outputs only). */
 TITOP_API titop_status titop_sim_set_seed(titop_sim *sim, uint64_t seed);

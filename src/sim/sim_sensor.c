@@ -42,8 +42,6 @@
  *             current one, and one for round-off in the ratio.                                   */
 #define RING_SPARE 3.0
 
-#define RUN_FAIL(code, ...) return titop__err_set((code), "titop_sim_run", __VA_ARGS__)
-
 enum { SRC_RRW = 1, SRC_ARW = 2, SRC_GM = 3, SRC_NEA = 4, SRC_WHITE = 5, SRC_GM0 = 6, SRC_LFE = 7 };
 
 const cJSON *sim__spec_item(const titop_spec *spec, const char *list, const char *name, size_t *index) {
@@ -166,14 +164,17 @@ titop_status sim__sensor_prepare(titop_sim *s) {
     sim_sensor *se = &s->sens[i];
     if (!se->model || !(se->delay > 0.0)) continue;
     double need = ceil(se->delay / s->step) + RING_SPARE;
-    if (need > 1e8) RUN_FAIL(TITOP_E_ARG, "sensor '%s': delay %g s is %.3g steps of %g s", s->ynames[se->out0], se->delay, need, s->step);
+    if (need > 1e8)
+      return titop__err_set(TITOP_E_ARG, "titop_sim_run", "sensor '%s': delay %g s is %.3g steps of %g s", s->ynames[se->out0],
+                            se->delay, need, s->step);
     size_t cap = (size_t)need, no = se->nout;
     if (cap <= se->rbcap) continue;
     double *t = malloc(cap * sizeof *t), *y = malloc(cap * no * sizeof *y);
     if (!t || !y) {
       free(t);
       free(y);
-      RUN_FAIL(TITOP_E_NOMEM, "out of memory for the delay line of sensor '%s' (%zu readings)", s->ynames[se->out0], cap);
+      return titop__err_set(TITOP_E_NOMEM, "titop_sim_run", "out of memory for the delay line of sensor '%s' (%zu readings)",
+                            s->ynames[se->out0], cap);
     }
     for (size_t k = 0; k < se->rbn; k++) {
       size_t j = (se->rb0 + k) % se->rbcap;

@@ -53,10 +53,9 @@ static titop_status rd(const titop_spec *spec, const cJSON *o, const char *key, 
 }
 
 /* friction.spikes [{amplitude, width, angle}] */
-static titop_status read_spikes(titop_sim *s, const titop_spec *spec, sim_wheel *w, const cJSON *arr, spec_path *p) {
+static titop_status read_spikes(const titop_spec *spec, sim_wheel *w, const cJSON *arr, spec_path *p) {
   int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : 0;
   if (n <= 0) return TITOP_OK;
-  (void)s;
   if (!(w->spk = calloc((size_t)n, sizeof *w->spk))) TITOP_FAIL(TITOP_E_NOMEM, "out of memory");
   size_t l = spec__path_key(p, "friction");
   spec__path_key(p, "spikes");
@@ -78,10 +77,9 @@ static titop_status read_spikes(titop_sim *s, const titop_spec *spec, sim_wheel 
 }
 
 /* imbalance.harmonics [{order, force, torque, phase}] */
-static titop_status read_harmonics(titop_sim *s, const titop_spec *spec, sim_wheel *w, const cJSON *arr, spec_path *p) {
+static titop_status read_harmonics(const titop_spec *spec, sim_wheel *w, const cJSON *arr, spec_path *p) {
   int n = cJSON_IsArray(arr) ? cJSON_GetArraySize(arr) : 0;
   if (n <= 0) return TITOP_OK;
-  (void)s;
   if (!(w->harm = calloc((size_t)n, sizeof *w->harm))) TITOP_FAIL(TITOP_E_NOMEM, "out of memory");
   size_t l = spec__path_key(p, "imbalance");
   spec__path_key(p, "harmonics");
@@ -128,8 +126,8 @@ titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, s
   if (st >= 0) st = rd(spec, im, "dynamic", &p, &w->ud);
   spec__path_pop(&p, l);
   if (st < 0) return st;
-  if ((st = read_spikes(s, spec, w, spec__field(fr, "spikes"), &p)) < 0) return st;
-  if ((st = read_harmonics(s, spec, w, spec__field(im, "harmonics"), &p)) < 0) return st;
+  if ((st = read_spikes(spec, w, spec__field(fr, "spikes"), &p)) < 0) return st;
+  if ((st = read_harmonics(spec, w, spec__field(im, "harmonics"), &p)) < 0) return st;
   /* e1: the housing's x (or y, when the spin axis is near x) made normal to u */
   const double *u = s->links[rotor].axis;
   double ref[3] = {fabs(u[0]) < 0.9 ? 1.0 : 0.0, fabs(u[0]) < 0.9 ? 0.0 : 1.0, 0.0}, ru = ref[0] * u[0] + ref[1] * u[1];

@@ -227,6 +227,26 @@ static void test_body_on_flexible_port(void **state) {
   titop_spec_free(spec);
 }
 
+/* A proof-mass actuator off the bus's centre of mass on a skewed axis (docs/simulator.md 10.6): from its
+ * force command and the bus wrench. */
+static void test_pma_body(void **state) {
+  (void)state;
+  static const char *const text =
+      "{\"titop\": 1, \"bodies\": [\n"
+      " {\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 300, \"cog\": [0.01, 0.02, -0.01], \"inertia\": [120, 100, 90, 2, -1, 1],\n"
+      "  \"ports\": {\"p\": [0.4, -0.2, 0.3]}},\n"
+      " {\"name\": \"pma\", \"type\": \"pma\", \"parent\": \"bus\", \"port\": \"p\", \"point\": [0.05, 0, 0.1],\n"
+      "  \"axis\": [0.6, 0, 0.8], \"mass\": 2, \"stiffness\": 800, \"damping\": 4}]}\n";
+  titop_spec *spec = NULL;
+  if (titop_spec_read_string(text, strlen(text), "pma.json", &spec) < 0) fail_msg("%s", titop_errmsg());
+  static const char *const ins[7] = {"pma.f", "bus.P.Fx", "bus.P.Fy", "bus.P.Fz", "bus.P.Mx", "bus.P.My", "bus.P.Mz"};
+  double wf, wg;
+  compare("pma", spec, 0, NULL, 1, NULL, 7, ins, 1e-3, &wf, &wg);
+  assert_true(wf < 1e-6);
+  assert_true(wg < 1e-5);
+  titop_spec_free(spec);
+}
+
 /* Write a sparse matrix as a Matrix Market coordinate file. */
 static void write_mtx(const char *path, const titop_spmat *a) {
   FILE *f = fopen(path, "w");
@@ -321,6 +341,7 @@ int main(void) {
       cmocka_unit_test(test_linearised_equals_lft),
       cmocka_unit_test(test_locked_and_driven_joint),
       cmocka_unit_test(test_body_on_flexible_port),
+      cmocka_unit_test(test_pma_body),
       cmocka_unit_test(test_fem_body),
       cmocka_unit_test(test_spcm_linearised_equals_lft),
   };
