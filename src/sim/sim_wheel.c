@@ -126,8 +126,12 @@ titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, s
   if (st >= 0) st = rd(spec, im, "dynamic", &p, &w->ud);
   spec__path_pop(&p, l);
   if (st < 0) return st;
-  if ((st = read_spikes(spec, w, spec__field(fr, "spikes"), &p)) < 0) return st;
-  if ((st = read_harmonics(spec, w, spec__field(im, "harmonics"), &p)) < 0) return st;
+  if ((st = read_spikes(spec, w, spec__field(fr, "spikes"), &p)) < 0 ||
+      (st = read_harmonics(spec, w, spec__field(im, "harmonics"), &p)) < 0) { /* not counted yet: freed here */
+    free(w->spk);
+    free(w->harm);
+    return st;
+  }
   /* e1: the housing's x (or y, when the spin axis is near x) made normal to u */
   const double *u = s->links[rotor].axis;
   double ref[3] = {fabs(u[0]) < 0.9 ? 1.0 : 0.0, fabs(u[0]) < 0.9 ? 0.0 : 1.0, 0.0}, ru = ref[0] * u[0] + ref[1] * u[1];
