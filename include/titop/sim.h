@@ -156,8 +156,9 @@ TITOP_API titop_status titop_sim_get_state(const titop_sim *sim, size_t n, doubl
 /* ---- operations ------------------------------------------------------------------------- */
 
 /* titop_sim_deriv -- dx = f(t, x, u), the equations of motion (docs/simulator.md eq. (S1)-(S6)), with the
- *            non-ideal effects in force (section 10: environment, wheel limits and friction, imbalance,
- *            the thrusters' modulated thrust at t).
+ *            non-ideal effects in force (section 10: environment, wheel limits, friction and spikes,
+ *            imbalance and harmonics, the thrusters' modulated thrust at t, a delayed thruster's command
+ *            in flight, the array drives' commanded angle and ripple at t).
  * Arguments: t [in] s; x [in] nx; u [in] nu commands (NULL: the held commands); dx [out] nx.
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_NOTSPD (mass matrix not positive definite at x);
  *            TITOP_E_NONFINITE (x or u).
@@ -297,8 +298,9 @@ TITOP_API void titop_sim_plugin_free(titop_sim_plugin *p);
  *   titop_sim_set_sun(S, dir)                                          Sun direction (inertial)
  *   titop_sim_env_wrench(S, t, x, f)                                   environment wrench on the root
  * Every effect comes from the spec (simulation.orbit and environment; a wheel's torque_max,
- * speed_max, friction, imbalance; a thruster's thrust_max, min_on_time, min_impulse_bit; a
- * sensor's rate and noise) and is on by default where the spec gives it; the mask switches whole
+ * speed_max, friction (and its spikes), imbalance (and its harmonics); a thruster's thrust_max, min_on_time, min_impulse_bit, misalignment, delay; a joint's rate, profile,
+ * step_angle, microsteps, disturbance_amplitude, harmonics; a
+ * sensor's rate, delay and noise) and is on by default where the spec gives it; the mask switches whole
  * families off, e.g. for the linearisation against the LFT (which has none of them). */
 
 /* The effect families (bits of the mask). */
@@ -308,18 +310,24 @@ TITOP_API void titop_sim_plugin_free(titop_sim_plugin *p);
 #define TITOP_SIM_EFFECT_WHEEL_FRICTION 0x08u   /* Coulomb, viscous and Stribeck friction */
 #define TITOP_SIM_EFFECT_WHEEL_IMBALANCE 0x10u  /* static and dynamic imbalance (rotor mass properties) */
 #define TITOP_SIM_EFFECT_THRUSTER_PWM 0x20u     /* pulse-width modulation, minimum impulse bit, lag */
-#define TITOP_SIM_EFFECT_SENSORS 0x40u          /* sampling, zero-order hold, noise, quantisation */
-#define TITOP_SIM_EFFECT_ALL 0x7fu
+#define TITOP_SIM_EFFECT_SENSORS 0x40u          /* sampling, zero-order hold, latency, noise, quantisation */
+#define TITOP_SIM_EFFECT_WHEEL_HARMONICS 0x80u  /* empirical harmonic forces and torques C_i Omega^2 at h_i Omega */
+#define TITOP_SIM_EFFECT_THRUSTER_ERRORS 0x100u /* nozzle misalignment, command-to-valve delay */
+#define TITOP_SIM_EFFECT_SADM 0x200u            /* array drive: commanded rate profile, microstep torque ripple */
+#define TITOP_SIM_EFFECT_ALL 0x3ffu
 
 /* titop_sim_set_effects -- switch the non-ideal effect families on or off.
  * Purpose:   the model of docs/simulator.md section 10: with mask 0 the simulator is the ideal model
  *            of sections 2-5 (the LFT's physics); each bit adds its family where the spec gives it.
  * Arguments: mask [in] an OR of TITOP_SIM_EFFECT_* (default TITOP_SIM_EFFECT_ALL).
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (a bit outside TITOP_SIM_EFFECT_ALL).
- * Method:    the imbalance changes the rotors' spatial inertia at once; the others act in
- *            titop_sim_deriv and the run loop. The RK4 stability limit found at the first run is kept.
- * Cost:      O(number of wheels).
- * Verified:  tests/sim/test_sim_lft.c (mask 0 on the SPCM), tests/sim/test_sim_wheel.c, test_sim_env.c. */
+ * Method:    the imbalance changes the rotors' spatial inertia at once, the thruster errors their
+ *            directions; the others act in titop_sim_deriv and the run loop (docs/simulator.md 10.1-10.5).
+ *            The RK4 stability limit found at the first run is kept.
+ * Cost:      O(number of wheels and thrusters).
+ * Verified:  tests/sim/test_sim_lft.c (mask 0 on the SPCM), tests/sim/test_sim_wheel.c (harmonics, spikes),
+ *            test_sim_env.c, test_sim_thruster.c (delay, misalignment), test_sim_sensor.c (latency),
+ *            test_sim_sadm.c. */
 TITOP_API titop_status titop_sim_set_effects(titop_sim *sim, unsigned mask);
 /* titop_sim_get_effects -- the mask in force. Returns TITOP_OK; TITOP_E_NULL. Verified: tests/sim/test_sim_sensor.c. */
 TITOP_API titop_status titop_sim_get_effects(const titop_sim *sim, unsigned *mask);
@@ -330,7 +338,8 @@ TITOP_API titop_status titop_sim_get_effects(const titop_sim *sim, unsigned *mas
  * Arguments: seed [in] any value (default the spec's simulation.seed, else 0).
  * Returns:   TITOP_OK; TITOP_E_NULL.
  * Method:    the random-walk and Gauss-Markov biases restart from their initial draws, the held
- *            measurements are dropped (the next sample is taken at the next sampling instant).
+ *            measurements and the delay lines of the sensors' latency are dropped (the next sample is
+ *            taken at the next sampling instant).
  * Verified:  tests/sim/test_sim_sensor.c (same seed bit-identical; another seed changes the noisy
  *            outputs only). */
 TITOP_API titop_status titop_sim_set_seed(titop_sim *sim, uint64_t seed);

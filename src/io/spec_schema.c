@@ -93,6 +93,7 @@ static const spec_type T_PORTS = MAP(&T_VEC3, "child ports by name: their points
 
 /* ---- joints ---------------------------------------------------------------------------- */
 
+static const spec_type T_PROFILE = ARRAY(&T_VEC2, "[time, rate] pairs, s and rad/s");
 static const spec_field F_JOINT[] = {
     {"axis", &T_VEC3, REQ, "joint axis in the body frame (normalised)"},
     {"mode", &T_JOINT_MODE, REQ, "locked, free, torque (motor torque input) or driven (angle profile input)"},
@@ -105,10 +106,11 @@ static const spec_field F_JOINT[] = {
     {"gear_ratio", &T_NUMBER, 0, "gear ratio N (default 1)"},
     {"disturbance", &T_BOOL, 0, "a disturbance-torque input on the axis (microstepping harmonics)"},
     {"rate", &T_NUMBER, 0, "simulator: commanded rate, rad/s"},
+    {"profile", &T_PROFILE, 0, "simulator: commanded rate r_i from time t_i on, [[t_i, r_i], ...]"},
     {"step_angle", &T_NUMBER, 0, "simulator: output step of the stepper drive, rad"},
     {"microsteps", &T_INT, 0, "simulator: microsteps per step"},
     {"disturbance_amplitude", &T_NUMBER, 0, "simulator: harmonic torque amplitude, N m"},
-    {"harmonics", &T_NUMS, 0, "simulator: harmonic orders of the step frequency"},
+    {"harmonics", &T_NUMS, 0, "simulator: harmonic orders of the microstep frequency rate microsteps / step_angle"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};
 static const spec_type T_JOINT = OBJECT(F_JOINT, "a revolute joint between the body and its parent");
@@ -177,16 +179,33 @@ static const spec_field F_SLOSH[] = {
 static const spec_type T_SLOSH = OBJECT(F_SLOSH, "a sloshing mode");
 static const spec_type T_SLOSHES = ARRAY(&T_SLOSH, "sloshing modes");
 
+static const spec_field F_SPIKE[] = {
+    {"amplitude", &T_NUMBER, REQ, "friction torque during the pulse, N m"},
+    {"width", &T_NUMBER, REQ, "pulse width, fraction of a revolution in (0, 1]"},
+    {"angle", &T_NUMBER, 0, "rotor angle where the pulse starts, rad (default 0)"},
+    END_FIELDS};
+static const spec_type T_SPIKE = OBJECT(F_SPIKE, "a friction spike");
+static const spec_type T_SPIKES = ARRAY(&T_SPIKE, "simulator: friction spikes");
+static const spec_field F_HARMONIC[] = {
+    {"order", &T_NUMBER, REQ, "harmonic number h_i (frequency h_i Omega), > 0"},
+    {"force", &T_NUMBER, 0, "radial force coefficient C_i, N s^2/rad^2 (amplitude C_i Omega^2)"},
+    {"torque", &T_NUMBER, 0, "rocking torque coefficient, N m s^2/rad^2"},
+    {"phase", &T_NUMBER, 0, "phase at phi = 0, rad (default 0)"},
+    END_FIELDS};
+static const spec_type T_HARMONIC = OBJECT(F_HARMONIC, "a harmonic of the wheel disturbance");
+static const spec_type T_HARMONICS = ARRAY(&T_HARMONIC, "simulator: harmonic disturbances (Masterson's empirical model)");
 static const spec_field F_FRICTION[] = {
     {"coulomb", &T_NUMBER, 0, "Coulomb friction torque, N m"},
     {"viscous", &T_NUMBER, 0, "viscous friction, N m s/rad"},
     {"stribeck_speed", &T_NUMBER, 0, "Stribeck speed, rad/s"},
     {"breakaway", &T_NUMBER, 0, "breakaway torque, N m"},
+    {"spikes", &T_SPIKES, 0, "torque pulses once per revolution (bearing or cage defects)"},
     END_FIELDS};
 static const spec_type T_FRICTION = OBJECT(F_FRICTION, "simulator: wheel friction");
 static const spec_field F_IMBALANCE[] = {
     {"static", &T_NUMBER, 0, "static imbalance U_s, kg m"},
     {"dynamic", &T_NUMBER, 0, "dynamic imbalance U_d, kg m^2"},
+    {"harmonics", &T_HARMONICS, 0, "harmonic forces and torques C_i Omega^2 at h_i Omega"},
     END_FIELDS};
 static const spec_type T_IMBALANCE = OBJECT(F_IMBALANCE, "simulator: wheel imbalance");
 
@@ -356,6 +375,7 @@ static const spec_field F_SENSOR[] = {
     {"orientation", &T_ROTATION, 0, "sensor frame in the body frame"},
     {"telescope", &T_NAME, 0, "fgs only: the telescope (optics) whose line of sight it measures, instead of a body"},
     {"rate", &T_NUMBER, 0, "simulator: sampling rate, Hz"},
+    {"delay", &T_NUMBER, 0, "simulator: latency, s (the sample at t measures the state at t - delay)"},
     {"noise", &T_NOISE, 0, "simulator: noise"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};
@@ -381,6 +401,8 @@ static const spec_field F_THRUSTER[] = {
     {"thrust_max", &T_NUMBER, 0, "simulator: maximum thrust, N"},
     {"min_on_time", &T_NUMBER, 0, "simulator: minimum on-time, s"},
     {"min_impulse_bit", &T_NUMBER, 0, "simulator: minimum impulse bit, N s"},
+    {"misalignment", &T_VEC3, 0, "simulator: rotation vector turning the direction, rad (body frame)"},
+    {"delay", &T_NUMBER, 0, "simulator: command-to-valve delay, s (a whole number of steps)"},
     {"isp", &T_NUMBER, 0, "simulator: specific impulse, s"},
     {"resolution", &T_NUMBER, 0, "simulator: thrust resolution, N"},
     {"noise", &T_NUMBER, 0, "simulator: thrust noise density, N/sqrt(Hz)"},

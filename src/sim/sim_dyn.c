@@ -250,6 +250,8 @@ static void rnea(titop_sim *s, const double *vel, const double *acc, const doubl
   }
   if (u) {
     for (int k = 0; k < 6; k++) s->links[0].f[k] -= s->fenv[k]; /* the environment (sim_env.c) */
+    for (size_t i = 0; s->wheel_dist && i < s->nwheel; i++) /* wheel harmonics on the housings (sim_wheel.c) */
+      for (int k = 0; k < 6; k++) s->links[s->links[s->wheels[i].rotor].parent].f[k] -= s->wheels[i].fh[k];
     for (size_t i = 0; i < s->nin; i++) {
       const sim_input *in = &s->inputs[i];
       if (in->kind == SI_WRENCH) {
@@ -340,9 +342,9 @@ static void mass_column(titop_sim *s, size_t k, double *col) {
 
 /* ---- the state derivative ----------------------------------------------------------------------- */
 
-/* Applied generalised forces: springs, dampers, modal stiffness and damping, isolators, and the
- * commands acting on dofs (eq. (S6)). */
-static void applied(const titop_sim *s, const double *x, const double *u, double *q) {
+/* Applied generalised forces at t: springs, dampers, modal stiffness and damping, isolators, the
+ * commands acting on dofs (eq. (S6)), the wheels' and the array drives' effects. */
+static void applied(const titop_sim *s, double t, const double *x, const double *u, double *q) {
   size_t nd = s->ndof;
   const double *qd = x + 7, *ud = x + 13 + nd;
   memset(q, 0, s->n * sizeof *q);
@@ -363,8 +365,9 @@ static void applied(const titop_sim *s, const double *x, const double *u, double
     if (s->inputs[i].kind == SI_DOF && !s->dofs[s->inputs[i].dof].wheel1) q[6 + s->inputs[i].dof] += u[i];
   for (size_t i = 0; i < s->nwheel; i++) { /* motor torque limited, friction (sim_wheel.c) */
     const sim_wheel *w = &s->wheels[i];
-    q[6 + w->dof] += sim__wheel_torque(s, w, w->input == SIZE_MAX ? 0.0 : u[w->input], ud[w->dof]);
+    q[6 + w->dof] += sim__wheel_torque(s, w, w->input == SIZE_MAX ? 0.0 : u[w->input], qd[w->dof], ud[w->dof]);
   }
+  for (size_t i = 0; i < s->nsadm; i++) q[6 + s->sadms[i].dof] += sim__sadm_torque(s, &s->sadms[i], t); /* sim_sadm.c */
 }
 
 /* The commands as applied at t: the thrusters' modulated thrust (sim_thr.c); the others as given. */
@@ -381,6 +384,7 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
   sim__kinematics(s, t, x);
   u = applied_commands(s, t, u);
   sim__env_wrench(s, t, x, s->fenv);
+  s->wheel_dist = sim__wheel_disturbance(s, x);
   /* bias: C(q, v) minus the external wrenches */
   memset(s->acc, 0, n * sizeof *s->acc);
   rnea(s, vel, s->acc, u, s->tau);
@@ -394,7 +398,7 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
     return titop__err_set(TITOP_E_NOTSPD, "titop_sim", "mass matrix not positive definite at t = %.9g (pivot of '%s')", t,
                           s->xnames[7 + nd + (size_t)info - 1]);
   if (info < 0) return titop__err_set(TITOP_E_LAPACK, "titop_sim", "dpotrf: argument %d", (int)-info);
-  applied(s, x, u, s->rhs);
+  applied(s, t, x, u, s->rhs);
   for (size_t i = 0; i < n; i++) s->rhs[i] -= s->tau[i];
   LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, 1, s->M, (lapack_int)n, s->rhs, (lapack_int)n);
   /* kinematic equations (S1): r' = A(q) v, q' = q (x) [0; w] / 2, positions' = speeds */

@@ -80,6 +80,14 @@ typedef struct sim_output {
   double rot[9]; /* sensor frame -> link frame */
 } sim_output;
 
+/* A harmonic of a wheel's empirical disturbance, or a friction spike (sim_wheel.c). */
+typedef struct sim_harm {
+  double h, cf, ct, ph; /* order, force and torque coefficients (amplitude c Omega^2), phase */
+} sim_harm;
+typedef struct sim_spike {
+  double amp, width, a0; /* torque (N m), fraction of a revolution, start angle (rad) */
+} sim_spike;
+
 /* A reaction wheel's simulator data (sim_wheel.c): limits, friction, imbalance. */
 typedef struct sim_wheel {
   size_t dof, rotor;   /* the rotor dof and link */
@@ -89,16 +97,39 @@ typedef struct sim_wheel {
   double us, ud;       /* static (kg m) and dynamic (kg m^2) imbalance */
   double e1[3];        /* the rotor-fixed transverse axis of the imbalance at phi = 0 */
   double dI[36];       /* the imbalance's increment of the rotor's spatial inertia */
+  size_t nh, nsp;      /* harmonics and friction spikes */
+  sim_harm *harm;
+  sim_spike *spk;
+  double fh[6];        /* the harmonics' wrench on the housing (its coordinates, at its origin), sim__wheel_disturbance */
 } sim_wheel;
 
 /* A thruster's pulse-width modulation (sim_thr.c): the valve opens at ta with the thrust
  * factor at ka and closes at tb; first-order rise and fall with time constant tau. */
+typedef struct sim_cmd {
+  double t, u; /* a step's time and held command */
+  int start;   /* a modulation period started there */
+} sim_cmd;
 typedef struct sim_thr {
   size_t input;
   double fmax, tmin, mib; /* maximum thrust (N), minimum on-time (s), minimum impulse bit (N s) */
   double ta, tb, ka;
   int pwm;                /* the spec gives thrust_max: modulated */
+  double dir0[3], dirm[3]; /* the direction as specified and misaligned (link coordinates) */
+  double delay, ud;       /* command-to-valve delay (s); the command of t - delay */
+  sim_cmd *ring;          /* delay > 0: the commands of the last delay / step steps */
+  size_t rcap, rn, r0;
 } sim_thr;
+
+/* A solar-array drive: a stepper commanded at a rate profile behind the joint's spring (sim_sadm.c). */
+typedef struct sim_sadm {
+  size_t dof;          /* the joint's dof (SD_JOINT) */
+  double r0;           /* the rate before the first profile time (rad/s) */
+  size_t nseg;         /* profile: rate rs[i] from time ts[i] on */
+  double *ts, *rs;
+  double delta, amp;   /* microstep angle (rad, 0: no ripple), ripple amplitude (N m) */
+  size_t nh;           /* ripple orders h[k] of the microstep frequency */
+  double *h;
+} sim_sadm;
 
 /* A sensor's measurement model (sim_sensor.c). */
 typedef struct sim_sensor {
@@ -107,10 +138,13 @@ typedef struct sim_sensor {
   double rate;              /* Hz, 0: sampled at every step */
   double nea[3], arw[3], rrw[3], bias[3], binst[3], sf[3], lfe[3], dens[3], quant[3];
   int model;                /* 1: a rate or a noise source is given (else ideal, continuous) */
+  double delay;             /* latency, s: the sample at t measures the ideal reading at t - delay */
   /* state */
   long k;                   /* index of the last sample taken, -1: none */
   double beta[3], gm[3], lph[3]; /* random-walk bias, Gauss-Markov bias, LFE phase */
   double held[4];           /* the measurement held (zero-order hold) */
+  double *rbt, *rby;        /* delay > 0: ring of the ideal readings (rby: rbcap x nout) at the steps' times rbt */
+  size_t rbcap, rbn, rb0;   /* its capacity, count and oldest entry */
 } sim_sensor;
 
 struct titop_sim {
@@ -146,12 +180,16 @@ struct titop_sim {
   sim_wheel *wheels;
   sim_thr *thrs;
   sim_sensor *sens;
+  size_t nsadm;
+  sim_sadm *sadms;
   double pwm_period, pwm_quantum, pwm_tau; /* s; 0: the controller period / none / ideal edges */
   long last_pwm;
+  int thr_jump;              /* a delayed thruster's command or schedule changed at this step (CVODE restarts) */
   uint64_t seed;
   int gg, srp;               /* the spec's environment */
   double orb_n, orb_inc, orb_raan, srp_area, srp_cr, srp_cp[3], sun[3];
   double fenv[6];            /* the environment's wrench on the root (root coordinates, at its origin) */
+  int wheel_dist;            /* the wheels' harmonic wrenches fh act (sim__wheel_disturbance) */
   double *ueff;              /* the commands as applied (saturated, modulated) */
   double *xs;                /* the state at the start of a step split by events (restored on failure) */
   int linearizing;           /* titop_sim_linearize: a modulated thruster acts by its mean thrust u */
@@ -185,17 +223,30 @@ void sim__env_wrench(titop_sim *s, double t, const double *x, double f[6]);
 /* sim_wheel.c */
 titop_status sim__wheel_add(titop_sim *s, const titop_spec *spec, size_t body, size_t rotor, size_t dof, double mass);
 void sim__wheel_effects(titop_sim *s);
-double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double omega);
+double sim__wheel_torque(const titop_sim *s, const sim_wheel *w, double u, double phi, double omega);
+int sim__wheel_disturbance(titop_sim *s, const double *x);
+void sim__wheel_free(titop_sim *s);
 
 /* sim_thr.c */
 titop_status sim__thr_build(titop_sim *s, const titop_spec *spec);
 void sim__thr_schedule(titop_sim *s, double t, double period);
 double sim__thr_force(const titop_sim *s, const sim_thr *th, double t, double u);
 double sim__thr_next_edge(const titop_sim *s, double t0, double t1);
+void sim__thr_effects(titop_sim *s);
+titop_status sim__thr_prepare(titop_sim *s);
+int sim__thr_delay_step(titop_sim *s, double t, double period, int start);
+void sim__thr_free(titop_sim *s);
+
+/* sim_sadm.c */
+titop_status sim__sadm_add(titop_sim *s, const titop_spec *spec, size_t body, size_t dof);
+double sim__sadm_torque(const titop_sim *s, const sim_sadm *a, double t);
+void sim__sadm_free(titop_sim *s);
 
 /* sim_sensor.c */
 titop_status sim__sensor_build(titop_sim *s, const titop_spec *spec);
 void sim__sensor_reset(titop_sim *s);
+titop_status sim__sensor_prepare(titop_sim *s);
+void sim__sensor_free(titop_sim *s);
 int sim__sensor_due(const titop_sim *s, double t);
 void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);
