@@ -357,6 +357,8 @@ static const spec_field F_SENSOR[] = {
     {"telescope", &T_NAME, 0, "fgs only: the telescope (optics) whose line of sight it measures, instead of a body"},
     {"rate", &T_NUMBER, 0, "simulator: sampling rate, Hz"},
     {"noise", &T_NOISE, 0, "simulator: noise"},
+    {"fov", &T_NUMBER, 0, "simulator, fgs: half-width of the square field of view, rad (absent: unlimited)"},
+    {"exposure", &T_NUMBER, 0, "simulator, fgs: exposure time ending at each sample, s (default 1/rate)"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};
 static const spec_field F_NONE[] = {END_FIELDS};
@@ -415,6 +417,12 @@ static const spec_field F_OPT_MOUNT[] = {
     {"position", &T_VEC3, 0, "the element's point in the body frame, m (a port is created)"},
     END_FIELDS};
 static const spec_type T_OPT_MOUNT = OBJECT(F_OPT_MOUNT, "where an optical element is mounted (absent: on the frame)");
+static const spec_field F_FSM_DYN[] = {
+    {"frequency", &T_NUMBER, REQ, "natural frequency of each axis, Hz"},
+    {"damping", &T_NUMBER, REQ, "damping ratio of each axis"},
+    {"range", &T_NUMS, 0, "mechanical angle limit, rad: one value, or [tip, tilt] (absent: unlimited)"},
+    END_FIELDS};
+static const spec_type T_FSM_DYN = OBJECT(F_FSM_DYN, "simulator: the FSM as a second-order system per axis (docs/simulator.md 11)");
 static const spec_field F_OPTICS[] = {
     {"name", &T_NAME, REQ, "the LOS channels: <name>.thx, <name>.thy (outputs), <name>.fsm_tip, <name>.fsm_tilt (inputs)"},
     {"telescope", &T_PRESCRIPTION, REQ, "the optical prescription"},
@@ -423,6 +431,7 @@ static const spec_field F_OPTICS[] = {
     {"m2", &T_OPT_MOUNT, 0, "secondary mirror mount"},
     {"fsm", &T_OPT_MOUNT, 0, "fast steering mirror mount"},
     {"detector", &T_OPT_MOUNT, 0, "detector mount"},
+    {"fsm_dynamics", &T_FSM_DYN, 0, "simulator: FSM dynamics and limits (absent: a static FSM, as in the LFT)"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};
 static const spec_type T_OPTIC = OBJECT(F_OPTICS, "a telescope: its line of sight as two output channels");

@@ -408,6 +408,7 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
   dx[6] = 0.5 * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
   for (size_t d = 0; d < nd; d++) dx[7 + d] = vel[6 + d];
   memcpy(dx + 7 + nd, s->rhs, n * sizeof *dx);
+  sim__optics_deriv(s, x, u, dx); /* the fast steering mirrors (sim_optics.c) */
   return TITOP_OK;
 }
 
@@ -511,6 +512,8 @@ void sim__outputs(titop_sim *s, double t, const double *x, double *y) {
         y[i] = w[o->comp];
         break;
       }
+      case SO_LOS:
+      case SO_FGS: break; /* sim__optics_outputs */
       default: {
         double as[9], q[4];
         mm3(s->links[o->link].A, o->rot, as);
@@ -519,4 +522,5 @@ void sim__outputs(titop_sim *s, double t, const double *x, double *y) {
       }
     }
   }
+  if (s->nopt) sim__optics_outputs(s, x, y);
 }

@@ -19,6 +19,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "titop/optics.h"
 #include "titop/sim.h"
 
 typedef enum sim_jtype { SJ_FREE, SJ_FIXED, SJ_REVOLUTE, SJ_PRISMATIC, SJ_PRESCRIBED } sim_jtype;
@@ -64,7 +65,7 @@ typedef struct sim_iso {
   double K[36], D[36];
 } sim_iso;
 
-typedef enum sim_ikind { SI_WRENCH, SI_DOF, SI_THRUST } sim_ikind;
+typedef enum sim_ikind { SI_WRENCH, SI_DOF, SI_THRUST, SI_FSM } sim_ikind; /* SI_FSM: telescope `link`, comp 0 tip, 1 tilt */
 
 typedef struct sim_input {
   sim_ikind kind;
@@ -72,7 +73,8 @@ typedef struct sim_input {
   double pt[3], dir[3]; /* thruster: point and direction in link coordinates */
 } sim_input;
 
-typedef enum sim_okind { SO_ROOTQ, SO_ROOTW, SO_ROOTR, SO_ROOTV, SO_SPEED, SO_POS, SO_GYRO, SO_QUAT } sim_okind;
+typedef enum sim_okind { SO_ROOTQ, SO_ROOTW, SO_ROOTR, SO_ROOTV, SO_SPEED, SO_POS, SO_GYRO, SO_QUAT, SO_LOS, SO_FGS } sim_okind;
+/* SO_LOS, SO_FGS: the telescope is `link` (its index in the spec's optics); comp 0 thx, 1 thy, 2 (FGS) valid */
 
 typedef struct sim_output {
   sim_okind kind;
@@ -113,6 +115,32 @@ typedef struct sim_sensor {
   double held[4];           /* the measurement held (zero-order hold) */
 } sim_sensor;
 
+/* A telescope's line of sight and its fast steering mirror (sim_optics.c, docs/simulator.md
+ * section 11). The element mounts are the distinct ports of titop_optics_los_gain, in its
+ * column order. */
+typedef struct sim_optics {
+  size_t nport, frame;        /* mounting ports; the slot of the frame's (T's) port */
+  size_t link[TITOP_OPTICS_NELEM];
+  double pt[3 * TITOP_OPTICS_NELEM];  /* each port's point in its link's coordinates */
+  double rot[9 * TITOP_OPTICS_NELEM]; /* port frame -> T at the nominal geometry (spec_optics) */
+  double cpt[3 * TITOP_OPTICS_NELEM]; /* the port's point in T */
+  double K[60], G[4];         /* LOS per port motion (2 x 6 nport) and per FSM angle (2 x 2) */
+  double A0[9];               /* the pointing reference: T -> inertial at rest, root quaternion 1 */
+  size_t in0, y0;             /* the inputs <name>.fsm_tip, fsm_tilt; the outputs <name>.thx, thy */
+  size_t x0;                  /* the FSM states [tip tilt dtip dtilt] (SIZE_MAX: a static FSM) */
+  double wn, zeta, range[2];  /* FSM natural frequency (rad/s), damping, angle limits (rad) */
+} sim_optics;
+
+/* A fine guidance sensor on a telescope (sim_optics.c): exposure and field of view, and the
+ * exposure in progress (the trapezoidal integral of the LOS over the step grid). */
+typedef struct sim_fgs {
+  size_t sens, tel;           /* its record in sens; the telescope */
+  double texp, fov;           /* exposure (s), half-width of the square field (rad; 0: unlimited) */
+  double acc[2], span, tprev, lprev[2];
+  int have, inval;            /* a previous grid value exists; the LOS left the field */
+  double last[2];             /* the last valid measurement (held while invalid) */
+} sim_fgs;
+
 struct titop_sim {
   /* model */
   size_t nlink, nlcap;
@@ -146,6 +174,9 @@ struct titop_sim {
   sim_wheel *wheels;
   sim_thr *thrs;
   sim_sensor *sens;
+  size_t nopt, nfgs, nfsm;   /* telescopes (spec order), FGS on them, telescopes with FSM states */
+  sim_optics *opt;
+  sim_fgs *fgs;
   double pwm_period, pwm_quantum, pwm_tau; /* s; 0: the controller period / none / ideal edges */
   long last_pwm;
   uint64_t seed;
@@ -199,6 +230,18 @@ void sim__sensor_reset(titop_sim *s);
 int sim__sensor_due(const titop_sim *s, double t);
 void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);
+
+/* sim_optics.c */
+titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, const size_t *link, const double *pt);
+void sim__optics_reference(titop_sim *s);
+void sim__optics_eval(titop_sim *s, double t, const double *x, const double *u, double *th);
+void sim__optics_outputs(titop_sim *s, const double *x, double *y);
+void sim__optics_deriv(const titop_sim *s, const double *x, const double *u, double *dx);
+int sim__optics_stop(const titop_sim *s, double *x);
+titop_status sim__fgs_build(titop_sim *s, const titop_spec *spec);
+void sim__fgs_reset(titop_sim *s);
+void sim__fgs_expose(titop_sim *s);
+void sim__fgs_sample(titop_sim *s, const sim_sensor *se, const double *yi, const double ne[2], double held[3]);
 
 /* sim_cvode.c */
 titop_status sim__cvode_advance(titop_sim *s, double tout, int reinit);

@@ -466,6 +466,23 @@ static titop_status build_body(ctx *c, size_t b, size_t pl, const double pt[3]) 
   return TITOP_OK;
 }
 
+/* The telescopes (docs/simulator.md section 11): each mounting port's link and point. */
+static titop_status build_optics(const ctx *c) {
+  for (size_t k = 0; k < c->spec->noptics; k++) {
+    const spec_optics *t = &c->spec->optics[k];
+    size_t link[TITOP_OPTICS_NELEM], np = 0;
+    double pt[3 * TITOP_OPTICS_NELEM];
+    titop_status st;
+    for (int e = 0; e < TITOP_OPTICS_NELEM; e++) {
+      if (!t->channel[e]) continue;
+      if ((st = attach_point(c, t->body[e], t->port[e], &link[np], pt + 3 * np)) < 0) return st;
+      np++;
+    }
+    if ((st = sim__optics_add(c->s, c->spec, k, link, pt)) < 0) return st;
+  }
+  return TITOP_OK;
+}
+
 /* ---- names ---------------------------------------------------------------------------------- */
 
 static titop_status name_list(char ***list, size_t n) { return titop__calloc(n ? n : 1, sizeof **list, list); }
@@ -483,8 +500,15 @@ static titop_status make_names(ctx *c) {
   const char *root = s->root_name;
   size_t nd = s->ndof;
   s->n = 6 + nd;
-  s->nx = 7 + nd + 6 + nd;
+  s->nx = 7 + nd + 6 + nd + 4 * s->nfsm; /* the FSM states last (section 11) */
   if ((st = name_list(&s->xnames, s->nx)) < 0) return st;
+  for (size_t k = 0, j = 13 + 2 * nd; k < s->nopt; k++) {
+    static const char *const fs[4] = {"fsm_tip", "fsm_tilt", "dfsm_tip", "dfsm_tilt"};
+    if (s->opt[k].x0 == SIZE_MAX) continue;
+    s->opt[k].x0 = j;
+    for (int i = 0; i < 4; i++)
+      if ((st = set_name(&s->xnames[j++], "%s.%s", sp->optics[k].name, fs[i])) < 0) return st;
+  }
   static const char *const pos[7] = {"x", "y", "z", "q0", "q1", "q2", "q3"};
   static const char *const vel[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
   for (int i = 0; i < 7; i++)
@@ -538,6 +562,16 @@ static titop_status make_names(ctx *c) {
     memcpy(in.dir, m->dir, sizeof in.dir);
     if ((st = add_input(s, &in)) < 0) return st;
   }
+  for (size_t k = 0; k < s->nopt; k++) { /* the FSM tip and tilt commands */
+    s->opt[k].in0 = s->nin;
+    for (size_t a = 0; a < 2; a++) {
+      memset(&in, 0, sizeof in);
+      in.kind = SI_FSM;
+      in.link = k;
+      in.comp = a;
+      if ((st = add_input(s, &in)) < 0) return st;
+    }
+  }
   if ((st = name_list(&s->unames, s->nin)) < 0) return st;
   size_t tk = 0;
   for (size_t i = 0; i < s->nin; i++) {
@@ -547,6 +581,8 @@ static titop_status make_names(ctx *c) {
     else if (ip->kind == SI_DOF)
       st = set_name(&s->unames[i], s->dofs[ip->dof].kind == SD_ROTOR ? "%s.Tm" : ip->comp ? "%s.joint.Td" : "%s.joint.T",
                     sp->bodies[s->links[s->dofs[ip->dof].link].body].name, "");
+    else if (ip->kind == SI_FSM)
+      st = set_name(&s->unames[i], "%s.%s", sp->optics[ip->link].name, ip->comp ? "fsm_tilt" : "fsm_tip");
     else {
       while (!sp->mounts[tk].thruster) tk++;
       st = set_name(&s->unames[i], "%s%s", sp->mounts[tk++].name, "");
@@ -566,6 +602,13 @@ static titop_status make_names(ctx *c) {
       o.kind = SO_SPEED;
       o.dof = s->links[c->entry[m->body] + 1].dof; /* the rotor */
       if ((st = add_output(s, &o)) < 0) return st;
+      continue;
+    }
+    if (m->kind == TITOP_SENSOR_FGS && m->optics >= 0) { /* an FGS on a telescope: thx, thy, valid (section 11) */
+      o.kind = SO_FGS;
+      o.link = (size_t)m->optics;
+      for (o.comp = 0; o.comp < 3; o.comp++)
+        if ((st = add_output(s, &o)) < 0) return st;
       continue;
     }
     if (m->kind != TITOP_SENSOR_GYRO && m->kind != TITOP_SENSOR_STAR_TRACKER) continue; /* not yet (docs/simulator.md) */
@@ -597,9 +640,20 @@ static titop_status make_names(ctx *c) {
       o.kind = SO_SPEED;
       if ((st = add_output(s, &o)) < 0) return st;
     }
+  for (size_t k = 0; k < s->nopt; k++) { /* the lines of sight */
+    s->opt[k].y0 = s->nout;
+    for (size_t a = 0; a < 2; a++) {
+      memset(&o, 0, sizeof o);
+      o.kind = SO_LOS;
+      o.link = k;
+      o.comp = a;
+      if ((st = add_output(s, &o)) < 0) return st;
+    }
+  }
   if ((st = name_list(&s->ynames, s->nout)) < 0) return st;
   static const char *const qn[4] = {"q0", "q1", "q2", "q3"}, *const wn[3] = {"wx", "wy", "wz"},
-                           *const rnm[3] = {"x", "y", "z"}, *const vn[3] = {"vx", "vy", "vz"};
+                           *const rnm[3] = {"x", "y", "z"}, *const vn[3] = {"vx", "vy", "vz"},
+                           *const los[3] = {"thx", "thy", "valid"};
   for (size_t i = 0; i < s->nout; i++) {
     const sim_output *op = &s->outputs[i];
     char buf[256];
@@ -607,16 +661,19 @@ static titop_status make_names(ctx *c) {
       const char *sn = sp->mounts[op->mount].name;
       if (op->kind == SO_SPEED)
         snprintf(buf, sizeof buf, "%s.Omega", sn);
+      else if (op->kind == SO_FGS)
+        snprintf(buf, sizeof buf, "%s.%s", sn, los[op->comp]);
       else
         snprintf(buf, sizeof buf, "%s.%s", sn, op->kind == SO_GYRO ? wn[op->comp] : qn[op->comp]);
     } else {
-      const char *bn = op->kind <= SO_ROOTV ? root : sp->bodies[s->links[s->dofs[op->dof].link].body].name;
+      const char *bn = op->kind <= SO_ROOTV ? root : op->kind == SO_LOS ? sp->optics[op->link].name : sp->bodies[s->links[s->dofs[op->dof].link].body].name;
       switch (op->kind) {
         case SO_ROOTQ: snprintf(buf, sizeof buf, "%s.%s", bn, qn[op->comp]); break;
         case SO_ROOTW: snprintf(buf, sizeof buf, "%s.%s", bn, wn[op->comp]); break;
         case SO_ROOTR: snprintf(buf, sizeof buf, "%s.%s", bn, rnm[op->comp]); break;
         case SO_ROOTV: snprintf(buf, sizeof buf, "%s.%s_N", bn, vn[op->comp]); break;
         case SO_POS: snprintf(buf, sizeof buf, "%s.joint.q", bn); break;
+        case SO_LOS: snprintf(buf, sizeof buf, "%s.%s", bn, los[op->comp]); break;
         default:
           snprintf(buf, sizeof buf, s->dofs[op->dof].kind == SD_ROTOR ? "%s.Omega" : "%s.joint.dq", bn);
       }
@@ -636,6 +693,7 @@ titop_status sim__build(titop_sim *s, const titop_spec *spec, size_t n, const ch
   for (size_t i = 0; i < spec->nbody; i++) c.entry[i] = SIZE_MAX;
   st = titop__strdup(spec->bodies[spec->root_body].name, &s->root_name);
   if (st >= 0) st = build_body(&c, spec->root_body, SIZE_MAX, NULL);
+  if (st >= 0) st = build_optics(&c);
   if (st >= 0) st = make_names(&c);
   /* the initial state: at rest, joints at their configuration angle, wheels at their speed */
   if (st >= 0) st = titop__calloc(s->nx, sizeof *s->x, &s->x);
@@ -656,6 +714,8 @@ titop_status sim__build(titop_sim *s, const titop_spec *spec, size_t n, const ch
   if (st >= 0) st = sim__env_build(s, spec);
   if (st >= 0) st = sim__thr_build(s, spec);
   if (st >= 0) st = sim__sensor_build(s, spec);
+  if (st >= 0) st = sim__fgs_build(s, spec);
+  if (st >= 0) sim__optics_reference(s); /* the pointing reference: T at rest */
   if (st >= 0) {
     for (size_t i = 0; i < s->nlink; i++) memcpy(s->links[i].Isp0, s->links[i].Isp, sizeof s->links[i].Isp0);
     for (size_t i = 0; i < s->nin; i++)

@@ -109,6 +109,7 @@ static titop_status control(titop_sim *s) {
 
 /* Sensor samples due now (sim_sensor.c), from the ideal outputs. */
 static void sense(titop_sim *s) {
+  sim__fgs_expose(s); /* the FGS exposures integrate the LOS at every step (sim_optics.c) */
   if (!s->nsens || !sim__sensor_due(s, s->t)) return;
   sim__outputs(s, s->t, s->x, s->y);
   sim__sensor_sample(s, s->t, s->y);
@@ -187,6 +188,8 @@ void titop_sim_free(titop_sim *s) {
     free(s->links[i].mphi);
   }
   free(s->links);
+  free(s->opt);
+  free(s->fgs);
   free(s->dofs);
   free(s->isos);
   free(s->inputs);
@@ -436,6 +439,7 @@ titop_status titop_sim_run(titop_sim *s, double duration) {
         reinit = te < tend;
       }
       if (st < 0) break;
+      if (sim__optics_stop(s, s->x)) reinit = 1; /* an FSM on its stop: the state jumped */
       t = te;
     }
     s->seg_mid = NAN;
@@ -503,7 +507,6 @@ titop_status titop_sim_history(const titop_sim *s, titop_sim_series series, cons
 /* Minimal coordinates z = [r; th; qd; v; ud] (nz = nx - 1) to the state x about x0:
  * q = q0 (x) [cos(|th|/2); sin(|th|/2) th/|th|]. */
 static void z_to_x(const titop_sim *s, const double *x0, const double *z, double *x) {
-  size_t nd = s->ndof;
   memcpy(x, z, 3 * sizeof *x);
   double th = sqrt(z[3] * z[3] + z[4] * z[4] + z[5] * z[5]), c = cos(0.5 * th), sn = th > 0.0 ? sin(0.5 * th) / th : 0.5;
   double d[4] = {c, sn * z[3], sn * z[4], sn * z[5]}, *q = x + 3;
@@ -512,18 +515,17 @@ static void z_to_x(const titop_sim *s, const double *x0, const double *z, double
   q[1] = p[0] * d[1] + p[1] * d[0] + p[2] * d[3] - p[3] * d[2];
   q[2] = p[0] * d[2] - p[1] * d[3] + p[2] * d[0] + p[3] * d[1];
   q[3] = p[0] * d[3] + p[1] * d[2] - p[2] * d[1] + p[3] * d[0];
-  memcpy(x + 7, z + 6, (nd + 6 + nd) * sizeof *x);
+  memcpy(x + 7, z + 6, (s->nx - 7) * sizeof *x); /* q_d, V_0, u_d and the FSM states */
 }
 
 /* dz/dt from dx/dt at x: th' = 2 vec(q^* (x) q') (the body rate at th = 0). */
 static void dx_to_dz(const titop_sim *s, const double *x, const double *dx, double *dz) {
-  size_t nd = s->ndof;
   const double *q = x + 3, *dq = dx + 3;
   memcpy(dz, dx, 3 * sizeof *dz);
   dz[3] = 2.0 * (q[0] * dq[1] - q[1] * dq[0] - q[2] * dq[3] + q[3] * dq[2]);
   dz[4] = 2.0 * (q[0] * dq[2] + q[1] * dq[3] - q[2] * dq[0] - q[3] * dq[1]);
   dz[5] = 2.0 * (q[0] * dq[3] - q[1] * dq[2] + q[2] * dq[1] - q[3] * dq[0]);
-  memcpy(dz + 6, dx + 7, (nd + 6 + nd) * sizeof *dz);
+  memcpy(dz + 6, dx + 7, (s->nx - 7) * sizeof *dz);
 }
 
 titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
@@ -531,7 +533,8 @@ titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
   if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
   *out = NULL;
   if (!s) TITOP_FAIL(TITOP_E_NULL, "sim is NULL");
-  size_t nx = s->nx, nz = nx - 1, nu = s->nin, nd = s->ndof, ny = nz + 6;
+  size_t nx = s->nx, nz = nx - 1, nu = s->nin, nd = s->ndof, nl = 2 * s->nopt, ny = nz + 6 + nl;
+  double *lp = NULL, *lm = NULL; /* the LOS at the perturbed points (section 11) */
   double *z0 = NULL, *z = NULL, *x = NULL, *dx = NULL, *dzp = NULL, *dzm = NULL, *a = NULL, *b = NULL, *c = NULL,
          *d = NULL, *u = NULL;
   titop_ss *g = NULL;
@@ -547,8 +550,10 @@ titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
   TITOP_TRY(titop__calloc(ny * nz, sizeof *c, &c));
   TITOP_TRY(titop__calloc(ny * (nu ? nu : 1), sizeof *d, &d));
   TITOP_TRY(titop__calloc(nu ? nu : 1, sizeof *u, &u));
+  TITOP_TRY(titop__calloc(nl ? nl : 1, sizeof *lp, &lp));
+  TITOP_TRY(titop__calloc(nl ? nl : 1, sizeof *lm, &lm));
   memcpy(z0, s->x, 3 * sizeof *z0);
-  memcpy(z0 + 6, s->x + 7, (nd + 6 + nd) * sizeof *z0);
+  memcpy(z0 + 6, s->x + 7, (nx - 7) * sizeof *z0);
   for (size_t j = 0; j < nz + nu; j++) {
     double h;
     for (int sg = 0; sg < 2; sg++) {
@@ -567,9 +572,11 @@ titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
       s->linearizing = 0;
       TITOP_TRY(st);
       dx_to_dz(s, x, dx, sg ? dzm : dzp);
+      sim__optics_eval(s, s->t, x, u, sg ? lm : lp);
     }
-    double *col = j < nz ? a + nz * j : b + nz * (j - nz);
+    double *col = j < nz ? a + nz * j : b + nz * (j - nz), *row = j < nz ? c + ny * j : d + ny * (j - nz);
     for (size_t i = 0; i < nz; i++) col[i] = (dzp[i] - dzm[i]) / (2.0 * h);
+    for (size_t i = 0; i < nl; i++) row[nz + 6 + i] = (lp[i] - lm[i]) / (2.0 * h);
   }
   for (size_t i = 0; i < nz; i++) c[i + ny * i] = 1.0;
   for (size_t r = 0; r < 6; r++) { /* the root's acceleration: the rows of its speeds */
@@ -593,6 +600,8 @@ titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
     snprintf(buf, sizeof buf, "%s.P.%s", s->root_name, acc[r]);
     TITOP_TRY(titop_ss_set_name(g, TITOP_CHAN_OUTPUT, nz + r, buf));
   }
+  for (size_t k = 0; k < s->nopt; k++)
+    for (size_t q = 0; q < 2; q++) TITOP_TRY(titop_ss_set_name(g, TITOP_CHAN_OUTPUT, nz + 6 + 2 * k + q, s->ynames[s->opt[k].y0 + q]));
   for (size_t j = 0; j < nu; j++) TITOP_TRY(titop_ss_set_name(g, TITOP_CHAN_INPUT, j, s->unames[j]));
   *out = g;
   g = NULL;
@@ -609,6 +618,8 @@ done:
   free(c);
   free(d);
   free(u);
+  free(lp);
+  free(lm);
   return st;
 }
 

@@ -149,6 +149,7 @@ void sim__sensor_reset(titop_sim *s) {
     for (int a = 0; a < 3; a++) se->lph[a] = 2.0 * 3.14159265358979323846 * titop_rng_uniform(&r);
     memset(se->held, 0, sizeof se->held);
   }
+  sim__fgs_reset(s);
 }
 
 static double quantise(double v, double q) { return q > 0.0 ? q * floor(v / q + 0.5) : v; }
@@ -213,6 +214,11 @@ void sim__sensor_sample(titop_sim *s, double t, const double *y) {
       if (q[0] < 0.0)
         for (int c = 0; c < 4; c++) q[c] = -q[c];
       for (int c = 0; c < 4; c++) se->held[c] = quantise(q[c], se->quant[0]);
+    } else if (se->kind == SO_FGS) { /* exposure mean, NEA, field of view (sim_optics.c) */
+      double ne[2];
+      draw(s, se, SRC_NEA, j, 2, ne);
+      sim__fgs_sample(s, se, yi, ne, se->held);
+      for (int c = 0; c < 2; c++) se->held[c] = quantise(se->held[c], se->quant[c]);
     } else { /* tachometer */
       se->held[0] = quantise((1.0 + se->sf[0]) * yi[0] + se->bias[0] + wn[0], se->quant[0]);
     }

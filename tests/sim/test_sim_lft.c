@@ -13,7 +13,13 @@
  *     wrench on the bus (and, on the SPCM, two thrusters) to the bus linear and angular
  *     acceleration agree over 200 frequencies
  *     (1e-2 .. 1e2 rad/s) to 1e-5 of the peak: max_w ||G_sim - G_lft||_F / max_w max|G_lft|_ij
- *     (Frobenius above, largest entry below: both bound the singular-value ratio from above).
+ *     (Frobenius above, largest entry below: both bound the singular-value ratio from above);
+ *  3. where the spec has a telescope (the SPCM), the line of sight LOS.thx, LOS.thy
+ *     (docs/simulator.md section 11: the nonlinear boresight, the optical sensitivities on the
+ *     element motions relative to T, the FSM) from the same inputs and the FSM commands, to the
+ *     same 1e-5 of the LOS peak; with the FSM's second-order dynamics the oracle is the LFT's
+ *     static FSM column times H(s) = wn^2 / (s^2 + 2 zeta wn s + wn^2) (exact), and its poles
+ *     join the LFT's.
  * Tolerances: issue 8; the differences are O(h^2) = 1e-12 truncation plus round-off.
  */
 #define _POSIX_C_SOURCE 200809L
@@ -43,6 +49,15 @@ static const char *const INS[9] = {"rw1.Tm", "rw2.Tm", "sa.joint.T", "bus.P.Fx",
                                    "bus.P.Mx", "bus.P.My", "bus.P.Mz"};
 static const char *const OUTS[6] = {"bus.P.ax", "bus.P.ay", "bus.P.az", "bus.P.alx", "bus.P.aly", "bus.P.alz"};
 
+static void sort_modulus(double complex *out, size_t k) {
+  for (size_t i = 1; i < k; i++) /* insertion sort by modulus */
+    for (size_t j = i; j > 0 && cabs(out[j]) < cabs(out[j - 1]); j--) {
+      double complex t = out[j];
+      out[j] = out[j - 1];
+      out[j - 1] = t;
+    }
+}
+
 /* eigenvalues of A (n x n) with |lambda| > floor, imaginary part >= 0, sorted by modulus */
 static size_t poles(const titop_ss *g, double floor, double complex *out) {
   titop_mat a;
@@ -57,12 +72,7 @@ static size_t poles(const titop_ss *g, double floor, double complex *out) {
   size_t k = 0;
   for (size_t i = 0; i < n; i++)
     if (wi[i] >= 0.0 && hypot(wr[i], wi[i]) > floor) out[k++] = wr[i] + I * wi[i];
-  for (size_t i = 1; i < k; i++) /* insertion sort by modulus */
-    for (size_t j = i; j > 0 && cabs(out[j]) < cabs(out[j - 1]); j--) {
-      double complex t = out[j];
-      out[j] = out[j - 1];
-      out[j - 1] = t;
-    }
+  sort_modulus(out, k);
   free(m);
   free(wr);
   free(wi);
@@ -81,16 +91,85 @@ static size_t index_of(const titop_ss *g, titop_chan kind, const char *name) {
   return 0;
 }
 
+static int has_channel(const titop_ss *g, titop_chan kind, const char *name) {
+  size_t nx, nu, ny;
+  titop_ss_dims(g, &nx, &nu, &ny);
+  size_t n = kind == TITOP_CHAN_INPUT ? nu : kind == TITOP_CHAN_OUTPUT ? ny : nx;
+  for (size_t i = 0; i < n; i++) {
+    const char *s = titop_ss_get_name(g, kind, i);
+    if (s && strcmp(s, name) == 0) return 1;
+  }
+  return 0;
+}
+
+/* The FSM of the compared spec: wn = 0 for a static one (the LFT's). */
+typedef struct fsm_model {
+  double wn, zeta;
+} fsm_model;
+
+/* Check 3: the LOS responses from ins and the FSM commands, the LFT's FSM columns times H(jw);
+ * returns the error over the LOS peak, -1 when the models have no LOS. */
+static double los_error(const titop_ss *gs, const titop_ss *gl, size_t nin, const char *const *ins, fsm_model fsm) {
+  static const char *const lo[2] = {"LOS.thx", "LOS.thy"}, *const fi[2] = {"LOS.fsm_tip", "LOS.fsm_tilt"};
+  if (!has_channel(gl, TITOP_CHAN_OUTPUT, lo[0])) return -1.0;
+  size_t nus, nys, nul, nyl, n = nin + 2;
+  titop_ss_dims(gs, NULL, &nus, &nys);
+  titop_ss_dims(gl, NULL, &nul, &nyl);
+  double complex *hs = malloc(nus * nys * sizeof *hs), *hl = malloc(nul * nyl * sizeof *hl);
+  size_t *is = malloc(n * sizeof *is), *il = malloc(n * sizeof *il), os[2], ol[2];
+  for (size_t j = 0; j < n; j++) {
+    const char *nm = j < nin ? ins[j] : fi[j - nin];
+    is[j] = index_of(gs, TITOP_CHAN_INPUT, nm);
+    il[j] = index_of(gl, TITOP_CHAN_INPUT, nm);
+  }
+  for (int i = 0; i < 2; i++) {
+    os[i] = index_of(gs, TITOP_CHAN_OUTPUT, lo[i]);
+    ol[i] = index_of(gl, TITOP_CHAN_OUTPUT, lo[i]);
+  }
+  double num = 0.0, peak = 0.0, fsm_peak = 0.0, rel = 0.0;
+  for (int k = 0; k < 200; k++) {
+    double w = pow(10.0, -2.0 + 6.0 * k / 199.0), n2 = 0.0; /* to 1e4 rad/s: the telescope's modes and the FSM */
+    double complex hf = fsm.wn > 0.0 ? fsm.wn * fsm.wn / (fsm.wn * fsm.wn - w * w + 2.0 * I * fsm.zeta * fsm.wn * w) : 1.0;
+    assert_int_equal(tu_freqresp(gs, w, hs), 0);
+    assert_int_equal(tu_freqresp(gl, w, hl), 0);
+    double e2 = 0.0;
+    for (size_t j = 0; j < n; j++)
+      for (int i = 0; i < 2; i++) {
+        double complex a = hs[os[i] + nys * is[j]], b = hl[ol[i] + nyl * il[j]] * (j < nin ? 1.0 : hf);
+        e2 += creal((a - b) * conj(a - b));
+        n2 += creal(b * conj(b));
+        peak = fmax(peak, cabs(b));
+        if (j >= nin) fsm_peak = fmax(fsm_peak, cabs(b));
+      }
+    num = fmax(num, sqrt(e2));
+    rel = fmax(rel, sqrt(e2 / n2));
+  }
+  assert_true(fsm_peak > 0.0); /* the FSM drives the LOS */
+  /* the rigid 1/s^2 response dominates the peak: the relative error at each frequency also
+     checks the elastic part (M1, M2 on the telescope's modes), which is small on the SPCM: 10 %
+     off in the M1 and M2 columns of K gives 1.5e-6 at each frequency, hence the 1e-8 (measured
+     2.7e-10: the O(h^2) central differences and round-off) */
+  print_message("  LOS: error / peak %.2e (peak %.3e rad per unit input, FSM %.3e); at each frequency %.2e\n",
+                num / peak, peak, fsm_peak, rel);
+  assert_true(rel < 1e-8);
+  free(hs);
+  free(hl);
+  free(is);
+  free(il);
+  return num / peak;
+}
+
 /* Compare the linearised simulator with the LFT of the spec at nset parameter sets; returns the
  * worst frequency and response errors. */
-static void compare(const char *label, titop_spec *spec, size_t np, const char *const *pnames, size_t nset,
-                    const double *psets, size_t nin, const char *const *ins, double floor, double *wf, double *wg) {
+static void compare_los(const char *label, titop_spec *spec, size_t np, const char *const *pnames, size_t nset,
+                        const double *psets, size_t nin, const char *const *ins, double floor, fsm_model fsm, double *wf,
+                        double *wg, double *wl) {
   titop_spec_build_opts o;
   titop_spec_build_opts_default(&o);
   o.reduce = 0; /* every mode kept, none lost to unobservability */
   titop_lft *lft = NULL;
   if (titop_spec_build(spec, &o, &lft, NULL) < 0) fail_msg("%s", titop_errmsg());
-  double worst_f = 0.0, worst_g = 0.0;
+  double worst_f = 0.0, worst_g = 0.0, worst_l = -1.0;
   for (size_t ps = 0; ps < nset; ps++) {
     const double *pv = psets ? psets + np * ps : NULL;
     titop_sim *sim = NULL;
@@ -106,8 +185,12 @@ static void compare(const char *label, titop_spec *spec, size_t np, const char *
     size_t nxs, nxl;
     titop_ss_dims(gs, &nxs, NULL, NULL);
     titop_ss_dims(gl, &nxl, NULL, NULL);
-    double complex *ps_s = malloc((nxs + 1) * sizeof *ps_s), *ps_l = malloc((nxl + 1) * sizeof *ps_l);
+    double complex *ps_s = malloc((nxs + 1) * sizeof *ps_s), *ps_l = malloc((nxl + 3) * sizeof *ps_l);
     size_t ks = poles(gs, floor, ps_s), kl = poles(gl, floor, ps_l);
+    if (fsm.wn > 0.0) { /* H(s)'s poles, one pair per axis */
+      for (int a = 0; a < 2; a++) ps_l[kl++] = fsm.wn * (-fsm.zeta + I * sqrt(1.0 - fsm.zeta * fsm.zeta));
+      sort_modulus(ps_l, kl);
+    }
     if (np >= 2)
       print_message("%s set %zu (sigma %.2f = %.1f deg, RW1 %.0f rad/s): %zu sim states, %zu LFT states; %zu / %zu poles\n",
                     label, ps, pv[0], 4 * atan(pv[0]) * 180 / 3.14159265358979323846, pv[1], nxs, nxl, ks, kl);
@@ -154,6 +237,7 @@ static void compare(const char *label, titop_spec *spec, size_t np, const char *
     print_message("  frequencies: max relative error %.2e; responses: error / peak %.2e (peak %.3e)\n", ef, eg, peak);
     worst_f = fmax(worst_f, ef);
     worst_g = fmax(worst_g, eg);
+    worst_l = fmax(worst_l, los_error(gs, gl, nin, ins, fsm));
     free(ps_s);
     free(ps_l);
     free(hs);
@@ -168,7 +252,15 @@ static void compare(const char *label, titop_spec *spec, size_t np, const char *
                 worst_f, worst_g);
   *wf = worst_f;
   *wg = worst_g;
+  *wl = worst_l;
   titop_lft_free(lft);
+}
+
+static void compare(const char *label, titop_spec *spec, size_t np, const char *const *pnames, size_t nset,
+                    const double *psets, size_t nin, const char *const *ins, double floor, double *wf, double *wg) {
+  double wl;
+  fsm_model none = {0.0, 0.0};
+  compare_los(label, spec, np, pnames, nset, psets, nin, ins, floor, none, wf, wg, &wl);
 }
 
 static void test_linearised_equals_lft(void **state) {
@@ -294,26 +386,78 @@ static void test_fem_body(void **state) {
   rmdir(dir);
 }
 
+/* The text of data/spcm.json without its FSM dynamics (the LFT's static FSM), and with
+ * `fsm` inserted in their place when not NULL. */
+static char *spcm_text(const char *fsm) {
+  FILE *f = fopen(TITOP_SOURCE_DIR "/data/spcm.json", "rb");
+  assert_non_null(f);
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *text = calloc((size_t)n + 1, 1);
+  assert_int_equal(fread(text, 1, (size_t)n, f), (size_t)n);
+  fclose(f);
+  char *at = strstr(text, "\"fsm_dynamics\"");
+  if (at) { /* remove the object and its comma */
+    char *e = strchr(at, '}');
+    assert_non_null(e);
+    e++;
+    while (*e == ' ' || *e == ',' || *e == '\n') e++;
+    memmove(at, e, strlen(e) + 1);
+  }
+  if (!fsm) return text;
+  char *out = replaced(text, "\"name\": \"LOS\",", fsm);
+  free(text);
+  return out;
+}
+
+static const char *const SPCM_NAMES[5] = {"sigma_SA", "RW1_speed", "RW2_speed", "RW3_speed", "RW4_speed"};
+#define RPM (2.0 * 3.14159265358979323846 / 60.0)
+static const double SPCM_SETS[5][5] = {{0.0, 0, 0, 0, 0},
+                                       {0.25, -1000 * RPM, 1000 * RPM, -1000 * RPM, 1000 * RPM},
+                                       {-0.6, 3000 * RPM, 500 * RPM, -2000 * RPM, 100 * RPM},
+                                       {1.0, -4000 * RPM, -4000 * RPM, 4000 * RPM, 2500 * RPM},
+                                       {0.8, 200 * RPM, -3500 * RPM, 1500 * RPM, -800 * RPM}};
+static const char *const SPCM_INS[14] = {"rw1.Tm", "rw2.Tm", "rw3.Tm", "rw4.Tm", "sa1.joint.T", "sa2.joint.Td",
+                                         "bus.P.Fx", "bus.P.Fy", "bus.P.Fz", "bus.P.Mx", "bus.P.My", "bus.P.Mz", "THR1", "THR7"};
+
 /* The SPCM of data/spcm.json: 2 wings on SADMs, the HGA boom, the telescope on its isolator, 4
- * wheels on their isolators, the tank with 6 sloshing masses. */
+ * wheels on their isolators, the tank with 6 sloshing masses; its line of sight (M1, M2 on the
+ * telescope beam's ports, the frame on the isolated bench) with the static FSM of the LFT. */
 static void test_spcm_linearised_equals_lft(void **state) {
   (void)state;
+  char *text = spcm_text(NULL);
   titop_spec *spec = NULL;
-  if (titop_spec_read_file(TITOP_SOURCE_DIR "/data/spcm.json", &spec) < 0) fail_msg("%s", titop_errmsg());
-  static const char *const names[5] = {"sigma_SA", "RW1_speed", "RW2_speed", "RW3_speed", "RW4_speed"};
-  const double r = 2.0 * 3.14159265358979323846 / 60.0;
-  const double sets[5][5] = {{0.0, 0, 0, 0, 0},
-                             {0.25, -1000 * r, 1000 * r, -1000 * r, 1000 * r},
-                             {-0.6, 3000 * r, 500 * r, -2000 * r, 100 * r},
-                             {1.0, -4000 * r, -4000 * r, 4000 * r, 2500 * r},
-                             {0.8, 200 * r, -3500 * r, 1500 * r, -800 * r}};
-  static const char *const ins[14] = {"rw1.Tm", "rw2.Tm", "rw3.Tm", "rw4.Tm", "sa1.joint.T", "sa2.joint.Td",
-                                      "bus.P.Fx", "bus.P.Fy", "bus.P.Fz", "bus.P.Mx", "bus.P.My", "bus.P.Mz", "THR1", "THR7"};
-  double wf, wg;
-  compare("spcm", spec, 5, names, 5, &sets[0][0], 14, ins, 1e-5, &wf, &wg);
+  if (titop_spec_read_string(text, strlen(text), TITOP_SOURCE_DIR "/data/spcm.json", &spec) < 0)
+    fail_msg("%s", titop_errmsg());
+  double wf, wg, wl;
+  fsm_model none = {0.0, 0.0};
+  compare_los("spcm", spec, 5, SPCM_NAMES, 5, &SPCM_SETS[0][0], 14, SPCM_INS, 1e-5, none, &wf, &wg, &wl);
   assert_true(wf < 1e-6);
   assert_true(wg < 1e-5);
+  assert_true(wl >= 0.0); /* the LOS was compared */
+  assert_true(wl < 1e-5);
   titop_spec_free(spec);
+  free(text);
+}
+
+/* The same with the FSM's second-order dynamics (fsm_dynamics: 250 Hz, zeta 0.6, 4 states):
+ * the LFT's FSM columns times H(s), its poles added (two configurations). */
+static void test_spcm_fsm_dynamics(void **state) {
+  (void)state;
+  fsm_model fsm = {2.0 * 3.14159265358979323846 * 250.0, 0.6};
+  char *text = spcm_text("\"name\": \"LOS\", \"fsm_dynamics\": {\"frequency\": 250, \"damping\": 0.6, \"range\": 0.01},");
+  titop_spec *spec = NULL;
+  if (titop_spec_read_string(text, strlen(text), TITOP_SOURCE_DIR "/data/spcm.json", &spec) < 0)
+    fail_msg("%s", titop_errmsg());
+  double wf, wg, wl;
+  compare_los("spcm+fsm", spec, 5, SPCM_NAMES, 2, &SPCM_SETS[0][0], 14, SPCM_INS, 1e-5, fsm, &wf, &wg, &wl);
+  assert_true(wf < 1e-6);
+  assert_true(wg < 1e-5);
+  assert_true(wl >= 0.0);
+  assert_true(wl < 1e-5);
+  titop_spec_free(spec);
+  free(text);
 }
 
 int main(void) {
@@ -323,6 +467,7 @@ int main(void) {
       cmocka_unit_test(test_body_on_flexible_port),
       cmocka_unit_test(test_fem_body),
       cmocka_unit_test(test_spcm_linearised_equals_lft),
+      cmocka_unit_test(test_spcm_fsm_dynamics),
   };
   return cmocka_run_group_tests_name("sim.lft", tests, NULL, NULL);
 }
