@@ -4,10 +4,11 @@
  * LOS [sim-los]: the pointing reference is the telescope frame T at rest with the root
  * quaternion at identity, A0 (T -> inertial): the target is A0's +z. With A_T the current
  * orientation of T (the frame port's, rot_F^T), b = A0^T A_T e_z the boresight in the reference
- * and the gnomonic (focal-plane) angles
- *     thx = atan2(-b_y, b_z),  thy = atan2(b_x, b_z)                       (11.1)
- * exact at any angle (a rotation phi about x gives thx = phi: the LFT's sign, optics.md
- * [optics-inv-rot]), to which the optics add the elastic part and the FSM:
+ * and its angles b = Rx(thx) Ry(thy) e_z = (sin thy, -sin thx cos thy, cos thx cos thy):
+ *     thx = atan2(-b_y, b_z),  thy = atan2(b_x, sqrt(b_y^2 + b_z^2))       (11.1)
+ * (a rotation phi about x gives thx = phi at any angle, about y thy = phi up to 90 deg: the LFT's
+ * small angles and sign, optics.md [optics-inv-rot]), to which the optics add the elastic part
+ * and the FSM:
  *     theta = (11.1) + sum_{ports p != frame} K_p [t_p; phi_p] + G a        (11.2)
  * K_p the port columns of titop_optics_los_gain, G titop_optics_fsm_gain (the very matrices of
  * the LFT), [t_p; phi_p] the small motion of port p relative to T in the port's frame:
@@ -146,7 +147,7 @@ static void los(const titop_sim *s, const sim_optics *o, const double *a, double
   for (int i = 0; i < 3; i++) ot[i] = lf->o[i] + pf[i] - w[i]; /* T's origin */
   mtv3(o->A0, at + 6, b);
   th[0] = atan2(-b[1], b[2]);
-  th[1] = atan2(b[0], b[2]);
+  th[1] = atan2(b[0], hypot(b[1], b[2]));
   for (size_t q = 0; q < o->nport; q++) {
     if (q == o->frame) continue; /* the frame moves with T: no relative motion */
     const sim_link *lp = &s->links[o->link[q]];
