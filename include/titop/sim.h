@@ -167,10 +167,14 @@ TITOP_API titop_status titop_sim_get_state(const titop_sim *sim, size_t n, doubl
 TITOP_API titop_status titop_sim_deriv(titop_sim *sim, double t, const double *x, const double *u, double *dx);
 
 /* titop_sim_outputs -- y = g(t, x): ideal (noise-free) sensor readings and truth channels
- *            (docs/simulator.md section 4): what the controller receives.
+ *            (docs/simulator.md section 4): what the controller receives. The lines of sight
+ *            <tel>.thx, thy and an FGS on a telescope follow (11.1)-(11.2) of section 11; a static
+ *            FSM enters through the held commands (titop_sim_set_input), the only output that
+ *            depends on u.
  * Arguments: t [in] s; x [in] nx; y [out] ny.
  * Returns:   TITOP_OK; TITOP_E_NULL.
- * Verified:  tests/sim/test_sim_closedform.c (gyro, star tracker, tachometer, attitude). */
+ * Verified:  tests/sim/test_sim_closedform.c (gyro, star tracker, tachometer, attitude),
+ *            tests/sim/test_sim_optics.c (LOS at large angles, static FSM, FGS valid flag). */
 TITOP_API titop_status titop_sim_outputs(titop_sim *sim, double t, const double *x, double *y);
 
 /* titop_sim_invariants -- conserved quantities at (t, x) (docs/simulator.md section 3).
@@ -228,14 +232,17 @@ TITOP_API titop_status titop_sim_history(const titop_sim *sim, titop_sim_series 
  *            positions and speeds are those of the state. States "<root>.x y z", "<root>.thx thy thz",
  *            the joint, isolator, rotor and modal coordinates, then the speeds; inputs the commands;
  *            outputs the states (C = I), then the root's acceleration "<root>.P.ax ay az alx aly alz"
- *            (derivative of its body-frame velocity), the channels of the LFT's free root.
+ *            (derivative of its body-frame velocity), the channels of the LFT's free root, then each
+ *            telescope's line of sight "<tel>.thx thy" (docs/simulator.md (11.2); with FSM
+ *            dynamics its 4 states are among the states).
  * Arguments: out [out] the model (caller frees with titop_ss_free).
  * Returns:   TITOP_OK; TITOP_E_NULL; the errors of titop_sim_deriv; TITOP_E_NOMEM.
  * Method:    perturbation 1e-5 max(1, |x_j|) of a position (O(h^2) = 1e-10 truncation), 1e-3 max(1, |x_j|)
  *            of a speed or command (exact: the equations are quadratic in the speeds, linear in the
  *            commands; the large step keeps the round-off of the spinning rotors' terms small).
  * Cost:      2 (nx + nu) evaluations of titop_sim_deriv.
- * Verified:  tests/sim/test_sim_lft.c (frequencies and frequency responses equal the LFT's). */
+ * Verified:  tests/sim/test_sim_lft.c (frequencies and frequency responses equal the LFT's, the
+ *            SPCM's line of sight included, with a static and a second-order FSM). */
 TITOP_API titop_status titop_sim_linearize(titop_sim *sim, titop_ss **out);
 
 /* titop_sim_get_method -- the integrator, its time grid (s) and CVODE tolerances in use (the spec's

@@ -231,16 +231,27 @@ int sim__sensor_due(const titop_sim *s, double t);
 void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);
 
-/* sim_optics.c */
+/* sim_optics.c (docs/simulator.md section 11) */
+/* Telescope k of the spec, its mounting ports at (link, pt) in titop_optics_los_gain's order:
+ * K, G, the FSM's fsm_dynamics (the states are placed by make_names). */
 titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, const size_t *link, const double *pt);
+/* The pointing reference A0 of every telescope, from the state at creation. */
 void sim__optics_reference(titop_sim *s);
+/* th (2 per telescope) = (11.2) at (t, x, u): the kinematics, then every LOS. */
 void sim__optics_eval(titop_sim *s, double t, const double *x, const double *u, double *th);
+/* The LOS and ideal FGS outputs of y, the kinematics at x current, the held commands. */
 void sim__optics_outputs(titop_sim *s, const double *x, double *y);
+/* The FSM states' derivatives (11.3) with the stops. */
 void sim__optics_deriv(const titop_sim *s, const double *x, const double *u, double *dx);
+/* Puts an FSM angle past its stop on it, its outward rate removed; 1 when the state changed. */
 int sim__optics_stop(const titop_sim *s, double *x);
+/* The FGS records (fov, exposure) of the sensors on telescopes; their exposures reset. */
 titop_status sim__fgs_build(titop_sim *s, const titop_spec *spec);
 void sim__fgs_reset(titop_sim *s);
+/* At every grid time of a run: the exposures in progress integrate the LOS. */
 void sim__fgs_expose(titop_sim *s);
+/* The FGS sample of sensor se: the exposure mean (yi, the LOS now, before any exposure), bias and
+ * NEA (ne: the standard normal deviates of its stream), validity; into held[0..2]. */
 void sim__fgs_sample(titop_sim *s, const sim_sensor *se, const double *yi, const double ne[2], double held[3]);
 
 /* sim_cvode.c */
