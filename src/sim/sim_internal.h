@@ -135,7 +135,7 @@ typedef struct sim_optics {
  * exposure in progress (the trapezoidal integral of the LOS over the step grid). */
 typedef struct sim_fgs {
   size_t sens, tel;           /* its record in sens; the telescope */
-  double texp, fov;           /* exposure (s), half-width of the square field (rad; 0: unlimited) */
+  double texp, fov;           /* exposure (s; 0: the sample period), half-width of the field (rad; 0: unlimited) */
   double acc[2], span, tprev, lprev[2];
   int have, inval;            /* a previous grid value exists; the LOS left the field */
   double last[2];             /* the last valid measurement (held while invalid) */

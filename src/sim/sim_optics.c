@@ -266,13 +266,13 @@ titop_status sim__fgs_build(titop_sim *s, const titop_spec *spec) {
     spec__path_index(&p, k);
     titop_status st = positive(spec, node, "fov", 1, &p, &f->fov);
     if (st < 0) return st;
-    double tmax = se->rate > 0.0 ? 1.0 / se->rate : s->step;
-    f->texp = tmax;
+    f->texp = 0.0; /* the sample period */
     if (spec__field(node, "exposure")) {
       if ((st = positive(spec, node, "exposure", 0, &p, &f->texp)) < 0) return st;
-      if (f->texp > tmax * (1.0 + TIME_TOL)) {
+      if (se->rate > 0.0 && f->texp > (1.0 + TIME_TOL) / se->rate) {
         spec__path_key(&p, "exposure");
-        return titop__err_wrap(spec__fail(spec, &p, TITOP_E_SPEC, "%g s is longer than the sample period %g s", f->texp, tmax),
+        return titop__err_wrap(spec__fail(spec, &p, TITOP_E_SPEC, "%g s is longer than the sample period %g s", f->texp,
+                                          1.0 / se->rate),
                                "titop_sim_new");
       }
     }
@@ -298,7 +298,8 @@ void sim__fgs_expose(titop_sim *s) {
     const sim_sensor *se = &s->sens[f->sens];
     if (!se->model) continue;
     const sim_optics *o = &s->opt[f->tel];
-    double l[2], t = s->t, T = se->rate > 0.0 ? 1.0 / se->rate : s->step, ta = (double)(se->k + 1) * T - f->texp;
+    double l[2], t = s->t, T = se->rate > 0.0 ? 1.0 / se->rate : s->step;
+    double ta = (double)(se->k + 1) * T - (f->texp > 0.0 && f->texp < T ? f->texp : T); /* this exposure's start */
     los(s, o, fsm_angles(o, s->x, s->u), l);
     if (f->have && t < f->tprev) f->have = 0; /* the time was reset */
     double lo = fmax(f->tprev, ta);

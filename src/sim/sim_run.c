@@ -572,7 +572,7 @@ titop_status titop_sim_linearize(titop_sim *s, titop_ss **out) {
       s->linearizing = 0;
       TITOP_TRY(st);
       dx_to_dz(s, x, dx, sg ? dzm : dzp);
-      sim__optics_eval(s, s->t, x, u, sg ? lm : lp);
+      if (nl) sim__optics_eval(s, s->t, x, u, sg ? lm : lp);
     }
     double *col = j < nz ? a + nz * j : b + nz * (j - nz), *row = j < nz ? c + ny * j : d + ny * (j - nz);
     for (size_t i = 0; i < nz; i++) col[i] = (dzp[i] - dzm[i]) / (2.0 * h);
