@@ -17,13 +17,14 @@
  *     step (RK4 error (wn h)^4 = 2.5e-8); the LOS follows G a (1e-4 as in 2).
  *  4. Saturation: commanded past the range, the angle never exceeds it, reaches it in the step
  *     after the closed form's crossing time, stays on it with zero rate, and leaves it when the
- *     command returns inside.
+ *     command returns inside; with RK4 and with CVODE (restarted at each stop).
  *  5. FGS exposure: the bus turning at a constant rate w about T's x, the sample at t_k is
  *     w (t_k - T_exp / 2), the LOS at the middle of the exposure (the trapezoid is exact for a
  *     linear LOS), for T_exp = 1/rate and 0.04 s; 1e-13 rad.
  *  6. FGS noise: at rest, 2000 samples of NEA [1e-6, 2e-6] rad: sample std within 5 standard
  *     errors (5 / sqrt(2 N) = 7.9 %), mean within 5 sigma / sqrt(N) (the sampling distribution of
- *     a normal sample).
+ *     a normal sample); a new simulation with the same seed gives the same samples bit for bit,
+ *     another seed changes every one (the sensor's own Philox stream, docs/simulator.md 10.4).
  *  7. FGS field of view: the LOS leaving the square field |th| <= fov at t_c = fov / w: the samples
  *     whose exposure ends before t_c are valid, the ones starting after it are not and hold the
  *     last valid angles; the ideal sensor's flag switches at fov (1 -+ 1e-9).
@@ -206,8 +207,7 @@ static void test_fsm_step(void **state) {
   titop_sim_free(s);
 }
 
-static void test_fsm_saturation(void **state) {
-  (void)state;
+static void saturation(titop_sim_method method) {
   titop_sim *s = make(FSM, "");
   const double wn = 2 * PI * 200, z = 0.3, r = 1e-3, u = 1.5e-3, h = 1e-5;
   /* the closed form's crossing of the range (bisection on its first rise) */
@@ -219,7 +219,7 @@ static void test_fsm_saturation(void **state) {
     else
       hi = m;
   }
-  assert_int_equal(titop_sim_set_method(s, TITOP_SIM_RK4, h, 0, 0), TITOP_OK);
+  assert_int_equal(titop_sim_set_method(s, method, h, 1e-10, 1e-14), TITOP_OK);
   assert_int_equal(titop_sim_set_input(s, "LOS.fsm_tip", u), TITOP_OK);
   assert_int_equal(titop_sim_run(s, 0.01), TITOP_OK);
   size_t ia = idx(s, TITOP_CHAN_STATE, "LOS.fsm_tip"), iv = idx(s, TITOP_CHAN_STATE, "LOS.dfsm_tip");
@@ -235,7 +235,8 @@ static void test_fsm_saturation(void **state) {
       assert_true(xs[iv + nx * k] == 0.0);
     }
   }
-  print_message("FSM stop: reached at t = %.6f s, closed-form crossing %.6f s\n", (double)first * h, lo);
+  print_message("FSM stop (%s): reached at t = %.6f s, closed-form crossing %.6f s\n", method == TITOP_SIM_RK4 ? "RK4" : "CVODE",
+                (double)first * h, lo);
   assert_true(first > 0);
   assert_true((double)first * h >= lo && (double)first * h <= lo + h * (1 + 1e-9));
   /* released: the command back inside the range */
@@ -250,6 +251,13 @@ static void test_fsm_saturation(void **state) {
   assert_true(xs[ia + nx * 1] < r);
   assert_true(fabs(af + 0.5e-3) < 1e-9);
   titop_sim_free(s);
+}
+
+/* RK4, and CVODE (restarted at every stop) */
+static void test_fsm_saturation(void **state) {
+  (void)state;
+  saturation(TITOP_SIM_RK4);
+  saturation(TITOP_SIM_CVODE);
 }
 
 /* Run the bus turning at w about T's axis `axis` for T seconds, recording every 0.1 s. */
@@ -317,6 +325,24 @@ static void test_fgs_noise(void **state) {
     assert_true(fabs(sqrt(v) / nea[c] - 1.0) < 5.0 / sqrt(2.0 * n));
     assert_true(fabs(m) < 5.0 * nea[c] / sqrt(n));
   }
+  /* the stream: a new simulation with the spec's seed replays the samples bit for bit, another
+     seed changes every one */
+  double *y0 = malloc(ny * ns * sizeof *y0);
+  memcpy(y0, ys, ny * ns * sizeof *y0);
+  for (int seed = 5; seed <= 6; seed++) {
+    titop_sim *s2 = make("", ", \"noise\": {\"nea\": [1e-6, 2e-6, 0]}");
+    if (seed != 5) assert_int_equal(titop_sim_set_seed(s2, (uint64_t)seed), TITOP_OK);
+    assert_int_equal(titop_sim_set_method(s2, TITOP_SIM_RK4, 0.05, 0, 0), TITOP_OK);
+    assert_int_equal(titop_sim_set_record_interval(s2, 0.1), TITOP_OK);
+    assert_int_equal(titop_sim_run(s2, 200.0), TITOP_OK);
+    titop_sim_history(s2, TITOP_SIM_OUTPUTS, &ys, &ny, &ns);
+    size_t differ = 0;
+    for (size_t k = 1; k < ns; k++) differ += ys[f[0] + ny * k] != y0[f[0] + ny * k];
+    print_message("FGS seed %d: %zu of %zu samples differ from the spec's seed 5\n", seed, differ, ns - 1);
+    assert_true(seed == 5 ? differ == 0 : differ == ns - 1);
+    titop_sim_free(s2);
+  }
+  free(y0);
   titop_sim_free(s);
 }
 
