@@ -122,6 +122,7 @@ typedef struct sim_optics {
   size_t nport, frame;        /* mounting ports; the slot of the frame's (T's) port */
   size_t link[TITOP_OPTICS_NELEM];
   double pt[3 * TITOP_OPTICS_NELEM];  /* each port's point in its link's coordinates */
+  double *phi[TITOP_OPTICS_NELEM];    /* a port on a modal link: its mode shapes, 6 x nm (NULL: none) */
   double rot[9 * TITOP_OPTICS_NELEM]; /* port frame -> T at the nominal geometry (spec_optics) */
   double cpt[3 * TITOP_OPTICS_NELEM]; /* the port's point in T */
   double K[60], G[4];         /* LOS per port motion (2 x 6 nport) and per FSM angle (2 x 2) */
@@ -232,9 +233,12 @@ void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);
 
 /* sim_optics.c (docs/simulator.md section 11) */
-/* Telescope k of the spec, its mounting ports at (link, pt) in titop_optics_los_gain's order:
- * K, G, the FSM's fsm_dynamics (the states are placed by make_names). */
-titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, const size_t *link, const double *pt);
+/* Telescope k of the spec, its mounting ports at (link, pt) with their mode shapes (taken over,
+ * also on failure) in titop_optics_los_gain's order: K, G, the FSM's fsm_dynamics (the states
+ * are placed by make_names). */
+titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, const size_t *link, const double *pt,
+                             double *const *phi);
+void sim__optics_free(titop_sim *s);
 /* The pointing reference A0 of every telescope, from the state at creation. */
 void sim__optics_reference(titop_sim *s);
 /* th (2 per telescope) = (11.2) at (t, x, u): the kinematics, then every LOS. */

@@ -143,6 +143,27 @@ static titop_status port_of(const ctx *c, size_t b, const char *port, size_t *li
   return TITOP_OK;
 }
 
+/* The mode shapes of port `port` of body b: row r (0..5: translation, rotation, in the body's
+ * link frame) of mode j at phi[r + ld j]; phi NULL for a body without modes. */
+static titop_status port_modes(const ctx *c, size_t b, const char *port, const double **phi, size_t *ld) {
+  const spec_elem *e = spec__elem(c->spec, b);
+  const spec_body *sb = &c->spec->bodies[b];
+  size_t kp = 0;
+  *phi = NULL;
+  if (e->kind == SPEC_FLEXIBLE) {
+    while (strcmp(sb->port_names[kp], port) != 0) kp++;
+    *ld = e->flex.phi_rows;
+    *phi = e->flex.phi + 6 * kp;
+  } else if (e->kind == SPEC_BEAM || e->kind == SPEC_FEM) {
+    const titop_modal *md = e->modal;
+    while (kp < md->nports && strcmp(md->port_names[kp], port) != 0) kp++;
+    if (kp == md->nports) TITOP_FAIL(TITOP_E_UNKNOWN_NAME, "beam '%s': no mode shapes at port '%s'", sb->name, port);
+    *ld = 6 * md->nports;
+    *phi = md->phi + 6 * kp;
+  }
+  return TITOP_OK;
+}
+
 /* Where a child, sensor or thruster sits on port `port` of body b: for a flexible body, the end
  * of a chain of 3 prismatic and 3 revolute joints at the port (x y z, then about x y' z'') whose
  * coordinates are the rows of the port's mode shapes Phi_C times eta (titop.md 3.2:
@@ -150,23 +171,10 @@ static titop_status port_of(const ctx *c, size_t b, const char *port, size_t *li
 static titop_status attach_point(const ctx *c, size_t b, const char *port, size_t *link, double pt[3]) {
   titop_sim *s = c->s;
   titop_status st = port_of(c, b, port, link, pt);
-  if (st < 0) return st;
-  const spec_elem *e = spec__elem(c->spec, b);
-  if (e->kind != SPEC_FLEXIBLE && e->kind != SPEC_BEAM && e->kind != SPEC_FEM) return TITOP_OK;
-  const spec_body *sb = &c->spec->bodies[b];
-  const double *phi;
-  size_t ld, kp = 0;
-  if (e->kind == SPEC_FLEXIBLE) {
-    phi = e->flex.phi;
-    ld = e->flex.phi_rows;
-    while (strcmp(sb->port_names[kp], port) != 0) kp++;
-  } else {
-    const titop_modal *md = e->modal;
-    phi = md->phi;
-    ld = 6 * md->nports;
-    while (kp < md->nports && strcmp(md->port_names[kp], port) != 0) kp++;
-    if (kp == md->nports) TITOP_FAIL(TITOP_E_UNKNOWN_NAME, "beam '%s': no mode shapes at port '%s'", sb->name, port);
-  }
+  const double *phi = NULL;
+  size_t ld = 0;
+  if (st >= 0) st = port_modes(c, b, port, &phi, &ld);
+  if (st < 0 || !phi) return st;
   size_t src = *link, nm = s->links[src].nm, prev = src;
   for (int k = 0; k < 6; k++) {
     size_t l;
@@ -177,7 +185,7 @@ static titop_status attach_point(const ctx *c, size_t b, const char *port, size_
     if (k == 0) memcpy(lk->p, pt, 3 * sizeof *pt);
     lk->msrc = src;
     if ((st = titop__calloc(nm ? nm : 1, sizeof *lk->mphi, &lk->mphi)) < 0) return st;
-    for (size_t j = 0; j < nm; j++) lk->mphi[j] = phi[(6 * kp + (size_t)k) + ld * j];
+    for (size_t j = 0; j < nm; j++) lk->mphi[j] = phi[(size_t)k + ld * j];
     prev = l;
   }
   *link = prev;
@@ -466,19 +474,30 @@ static titop_status build_body(ctx *c, size_t b, size_t pl, const double pt[3]) 
   return TITOP_OK;
 }
 
-/* The telescopes (docs/simulator.md section 11): each mounting port's link and point. */
+/* The telescopes (docs/simulator.md section 11): each mounting port's link, point and mode
+ * shapes (the LOS needs the port's pose only: not the chain of links attach_point makes, which
+ * every dynamics pass would carry). */
 static titop_status build_optics(const ctx *c) {
   for (size_t k = 0; k < c->spec->noptics; k++) {
     const spec_optics *t = &c->spec->optics[k];
     size_t link[TITOP_OPTICS_NELEM], np = 0;
-    double pt[3 * TITOP_OPTICS_NELEM];
-    titop_status st;
-    for (int e = 0; e < TITOP_OPTICS_NELEM; e++) {
+    double pt[3 * TITOP_OPTICS_NELEM], *modes[TITOP_OPTICS_NELEM] = {NULL};
+    titop_status st = TITOP_OK;
+    for (int e = 0; e < TITOP_OPTICS_NELEM && st >= 0; e++) {
       if (!t->channel[e]) continue;
-      if ((st = attach_point(c, t->body[e], t->port[e], &link[np], pt + 3 * np)) < 0) return st;
-      np++;
+      const double *phi = NULL;
+      size_t ld = 0, q = np++;
+      st = port_of(c, t->body[e], t->port[e], &link[q], pt + 3 * q);
+      if (st >= 0) st = port_modes(c, t->body[e], t->port[e], &phi, &ld);
+      size_t nm = st >= 0 ? c->s->links[link[q]].nm : 0;
+      if (st >= 0 && phi && (st = titop__calloc(nm ? 6 * nm : 1, sizeof *modes[q], &modes[q])) >= 0)
+        for (size_t j = 0; j < nm; j++) memcpy(modes[q] + 6 * j, phi + ld * j, 6 * sizeof *phi);
     }
-    if ((st = sim__optics_add(c->s, c->spec, k, link, pt)) < 0) return st;
+    if (st < 0) {
+      for (size_t q = 0; q < np; q++) free(modes[q]);
+      return st;
+    }
+    if ((st = sim__optics_add(c->s, c->spec, k, link, pt, modes)) < 0) return st; /* it owns the modes, also on failure */
   }
   return TITOP_OK;
 }

@@ -95,12 +95,18 @@ static titop_status positive(const titop_spec *spec, const cJSON *o, const char 
   return TITOP_OK;
 }
 
-titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, const size_t *link, const double *pt) {
+titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, const size_t *link, const double *pt,
+                             double *const *phi) {
   sim_optics *no = realloc(s->opt, (s->nopt + 1) * sizeof *no);
-  if (!no) TITOP_FAIL(TITOP_E_NOMEM, "out of memory");
+  if (!no) {
+    for (int q = 0; q < TITOP_OPTICS_NELEM; q++) free(phi[q]);
+    TITOP_FAIL(TITOP_E_NOMEM, "out of memory");
+  }
   s->opt = no;
-  sim_optics *o = &s->opt[s->nopt];
+  sim_optics *o = &s->opt[s->nopt++];
   memset(o, 0, sizeof *o);
+  memcpy(o->phi, phi, sizeof o->phi);
+  o->x0 = SIZE_MAX;
   const spec_optics *t = &spec->optics[k];
   titop_optics_mount m[TITOP_OPTICS_NELEM];
   for (int e = 0; e < TITOP_OPTICS_NELEM; e++) { /* the mounts of titop_optics_los_gain, as spec_optics.c sets them */
@@ -119,8 +125,6 @@ titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, con
   titop_status st = titop_optics_los_gain(t->optics, m, o->K, NULL, &np); /* succeeded when the spec was read */
   if (st >= 0) st = titop_optics_fsm_gain(t->optics, o->G);
   if (st < 0) return titop__err_wrap(st, "titop_sim_new");
-  o->x0 = SIZE_MAX;
-  s->nopt++;
   const cJSON *node = cJSON_GetArrayItem(spec__field(spec->root, "optics"), (int)k), *fd = spec__field(node, "fsm_dynamics");
   if (!fd) return TITOP_OK;
   spec_path p;
@@ -137,34 +141,57 @@ titop_status sim__optics_add(titop_sim *s, const titop_spec *spec, size_t k, con
   return TITOP_OK;
 }
 
-/* The LOS (11.2) of telescope o at the current kinematics, with the FSM angles a. */
-static void los(const titop_sim *s, const sim_optics *o, const double *a, double th[2]) {
-  const sim_link *lf = &s->links[o->link[o->frame]];
-  double at[9], pf[3], ot[3], b[3], w[3];
-  mmt3(lf->A, o->rot + 9 * o->frame, at); /* A_T = A_F rot_F^T */
-  mv3(lf->A, o->pt + 3 * o->frame, pf);
+void sim__optics_free(titop_sim *s) {
+  for (size_t k = 0; k < s->nopt; k++)
+    for (int q = 0; q < TITOP_OPTICS_NELEM; q++) free(s->opt[k].phi[q]);
+  free(s->opt);
+  free(s->fgs);
+}
+
+/* The pose of mounting port q at the current kinematics and state x: A (port frame ->
+ * inertial) and its point o. A port on a modal link moves by its mode shapes to first order
+ * (titop.md 3.2): point pt + Phi_t eta, rotation I + [Phi_r eta]x, exact to the order of the
+ * sensitivities that use it. */
+static void port_pose(const titop_sim *s, const sim_optics *o, size_t q, const double *x, double a[9], double p[3]) {
+  const sim_link *l = &s->links[o->link[q]];
+  double d[6] = {0, 0, 0, 0, 0, 0}, r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, w[3];
+  if (o->phi[q])
+    for (size_t j = 0; j < l->nm; j++)
+      for (int i = 0; i < 6; i++) d[i] += o->phi[q][i + 6 * j] * x[7 + l->mdof + j];
+  r[5] = d[3], r[7] = -d[3], r[6] = d[4], r[2] = -d[4], r[1] = d[5], r[3] = -d[5]; /* I + [d_r]x, column-major */
+  for (int i = 0; i < 3; i++) d[i] += o->pt[3 * q + i];
+  for (int j = 0; j < 3; j++)
+    for (int i = 0; i < 3; i++) a[i + 3 * j] = l->A[i] * r[3 * j] + l->A[i + 3] * r[1 + 3 * j] + l->A[i + 6] * r[2 + 3 * j];
+  mv3(l->A, d, w);
+  for (int i = 0; i < 3; i++) p[i] = l->o[i] + w[i];
+}
+
+/* The LOS (11.2) of telescope o at the current kinematics and state x, with the FSM angles a. */
+static void los(const titop_sim *s, const sim_optics *o, const double *x, const double *a, double th[2]) {
+  double af[9], at[9], pf[3], ot[3], b[3], w[3];
+  port_pose(s, o, o->frame, x, af, pf);
+  mmt3(af, o->rot + 9 * o->frame, at); /* A_T = A_F rot_F^T */
   mv3(at, o->cpt + 3 * o->frame, w);
-  for (int i = 0; i < 3; i++) ot[i] = lf->o[i] + pf[i] - w[i]; /* T's origin */
+  for (int i = 0; i < 3; i++) ot[i] = pf[i] - w[i]; /* T's origin */
   mtv3(o->A0, at + 6, b);
   th[0] = atan2(-b[1], b[2]);
   th[1] = atan2(b[0], hypot(b[1], b[2]));
   for (size_t q = 0; q < o->nport; q++) {
     if (q == o->frame) continue; /* the frame moves with T: no relative motion */
-    const sim_link *lp = &s->links[o->link[q]];
     const double *rp = o->rot + 9 * q;
-    double m1[9], r[9], d[3], x[6];
-    mtm3(at, lp->A, m1);
+    double ap[9], pp[3], m1[9], r[9], d[3], m[6];
+    port_pose(s, o, q, x, ap, pp);
+    mtm3(at, ap, m1);
     mtm3(rp, m1, r);
-    x[3] = 0.5 * (r[5] - r[7]);
-    x[4] = 0.5 * (r[6] - r[2]);
-    x[5] = 0.5 * (r[1] - r[3]);
-    mv3(lp->A, o->pt + 3 * q, pf);
-    for (int i = 0; i < 3; i++) w[i] = lp->o[i] + pf[i] - ot[i];
+    m[3] = 0.5 * (r[5] - r[7]);
+    m[4] = 0.5 * (r[6] - r[2]);
+    m[5] = 0.5 * (r[1] - r[3]);
+    for (int i = 0; i < 3; i++) w[i] = pp[i] - ot[i];
     mtv3(at, w, d);
     for (int i = 0; i < 3; i++) d[i] -= o->cpt[3 * q + i];
-    mtv3(rp, d, x);
+    mtv3(rp, d, m);
     for (int i = 0; i < 2; i++)
-      for (int c = 0; c < 6; c++) th[i] += o->K[i + 2 * (6 * q + (size_t)c)] * x[c];
+      for (int c = 0; c < 6; c++) th[i] += o->K[i + 2 * (6 * q + (size_t)c)] * m[c];
   }
   for (int i = 0; i < 2; i++) th[i] += o->G[i] * a[0] + o->G[i + 2] * a[1];
 }
@@ -179,13 +206,15 @@ void sim__optics_reference(titop_sim *s) {
   sim__kinematics(s, 0.0, s->x); /* the rest state: root quaternion 1, joints at their configuration */
   for (size_t k = 0; k < s->nopt; k++) {
     sim_optics *o = &s->opt[k];
-    mmt3(s->links[o->link[o->frame]].A, o->rot + 9 * o->frame, o->A0);
+    double af[9], pf[3];
+    port_pose(s, o, o->frame, s->x, af, pf);
+    mmt3(af, o->rot + 9 * o->frame, o->A0);
   }
 }
 
 void sim__optics_eval(titop_sim *s, double t, const double *x, const double *u, double *th) {
   sim__kinematics(s, t, x);
-  for (size_t k = 0; k < s->nopt; k++) los(s, &s->opt[k], fsm_angles(&s->opt[k], x, u), th + 2 * k);
+  for (size_t k = 0; k < s->nopt; k++) los(s, &s->opt[k], x, fsm_angles(&s->opt[k], x, u), th + 2 * k);
 }
 
 /* 1 when the LOS th is inside the square field of half-width fov (0: unlimited). */
@@ -197,7 +226,7 @@ void sim__optics_outputs(titop_sim *s, const double *x, double *y) {
     if (op->kind != SO_LOS && op->kind != SO_FGS) continue;
     double th[2];
     const sim_optics *o = &s->opt[op->link];
-    los(s, o, fsm_angles(o, x, s->u), th);
+    los(s, o, x, fsm_angles(o, x, s->u), th);
     if (op->comp < 2) {
       y[i] = th[op->comp];
       continue;
@@ -300,7 +329,7 @@ void sim__fgs_expose(titop_sim *s) {
     const sim_optics *o = &s->opt[f->tel];
     double l[2], t = s->t, T = se->rate > 0.0 ? 1.0 / se->rate : s->step;
     double ta = (double)(se->k + 1) * T - (f->texp > 0.0 && f->texp < T ? f->texp : T); /* this exposure's start */
-    los(s, o, fsm_angles(o, s->x, s->u), l);
+    los(s, o, s->x, fsm_angles(o, s->x, s->u), l);
     if (f->have && t < f->tprev) f->have = 0; /* the time was reset */
     double lo = fmax(f->tprev, ta);
     if (f->have && t > lo) {

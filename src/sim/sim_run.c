@@ -188,8 +188,7 @@ void titop_sim_free(titop_sim *s) {
     free(s->links[i].mphi);
   }
   free(s->links);
-  free(s->opt);
-  free(s->fgs);
+  sim__optics_free(s);
   free(s->dofs);
   free(s->isos);
   free(s->inputs);
