@@ -37,9 +37,14 @@
 #include "sim_internal.h"
 
 /* ---- algorithmic constants -------------------------------------------------------------------
- * TIME_TOL  a grid time within this many steps of an exposure start is at it.                */
+ * TIME_TOL  relative tolerance on times: a grid time within TIME_TOL steps of an exposure
+ *           start is at it; an exposure up to (1 + TIME_TOL) / rate is the sample period.     */
 #define TIME_TOL 1e-6
 
+static void mm3(const double a[9], const double b[9], double c[9]) { /* c = a b */
+  for (int j = 0; j < 3; j++)
+    for (int i = 0; i < 3; i++) c[i + 3 * j] = a[i] * b[3 * j] + a[i + 3] * b[1 + 3 * j] + a[i + 6] * b[2 + 3 * j];
+}
 static void mtm3(const double a[9], const double b[9], double c[9]) { /* c = a^T b */
   for (int j = 0; j < 3; j++)
     for (int i = 0; i < 3; i++) c[i + 3 * j] = a[3 * i] * b[3 * j] + a[1 + 3 * i] * b[1 + 3 * j] + a[2 + 3 * i] * b[2 + 3 * j];
@@ -160,8 +165,7 @@ static void port_pose(const titop_sim *s, const sim_optics *o, size_t q, const d
       for (int i = 0; i < 6; i++) d[i] += o->phi[q][i + 6 * j] * x[7 + l->mdof + j];
   r[5] = d[3], r[7] = -d[3], r[6] = d[4], r[2] = -d[4], r[1] = d[5], r[3] = -d[5]; /* I + [d_r]x, column-major */
   for (int i = 0; i < 3; i++) d[i] += o->pt[3 * q + i];
-  for (int j = 0; j < 3; j++)
-    for (int i = 0; i < 3; i++) a[i + 3 * j] = l->A[i] * r[3 * j] + l->A[i + 3] * r[1 + 3 * j] + l->A[i + 6] * r[2 + 3 * j];
+  mm3(l->A, r, a);
   mv3(l->A, d, w);
   for (int i = 0; i < 3; i++) p[i] = l->o[i] + w[i];
 }
