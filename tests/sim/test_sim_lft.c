@@ -16,8 +16,9 @@
  *     (Frobenius above, largest entry below: both bound the singular-value ratio from above);
  *  3. where the spec has a telescope (the SPCM), the line of sight LOS.thx, LOS.thy
  *     (docs/simulator.md section 11: the nonlinear boresight, the optical sensitivities on the
- *     element motions relative to T, the FSM) from the same inputs and the FSM commands, to the
- *     same 1e-5 of the LOS peak; with the FSM's second-order dynamics the oracle is the LFT's
+ *     element motions relative to T, the FSM) from the same inputs and the FSM commands over 200
+ *     frequencies 1e-2 .. 1e4 rad/s (the telescope's modes, the FSM), to the same 1e-5 of the LOS
+ *     peak and 1e-8 at each frequency; with the FSM's second-order dynamics the oracle is the LFT's
  *     static FSM column times H(s) = wn^2 / (s^2 + 2 zeta wn s + wn^2) (exact), and its poles
  *     join the LFT's.
  * Tolerances: issue 8; the differences are O(h^2) = 1e-12 truncation plus round-off.
