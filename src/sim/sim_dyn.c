@@ -275,18 +275,12 @@ static void rnea(titop_sim *s, const double *vel, const double *acc, const doubl
   }
 }
 
-/* Column k of the mass matrix: the generalised forces of a unit acceleration of dof k at rest
- * (Featherstone 6.1). A root dof moves every link: the full pass. Any other dof moves only the
- * subtree of its link (a modal coordinate: no link at all), and its reaction climbs the chain of
- * ancestors; every other entry is 0. Same arithmetic on the links it touches as rnea(). */
+/* Column k >= 6 of the mass matrix: the generalised forces of a unit acceleration of dof k at rest
+ * (Featherstone 6.1). A non-root dof moves only the subtree of its link (a modal coordinate: no
+ * link at all), and its reaction climbs the chain of ancestors; every other entry is 0. Same
+ * arithmetic on the links it touches as rnea(). The root's columns: root_block(). */
 static void mass_column(titop_sim *s, size_t k, double *col) {
   size_t n = s->n;
-  if (k < 6) {
-    s->acc[k] = 1.0;
-    rnea(s, NULL, s->acc, NULL, col);
-    s->acc[k] = 0.0;
-    return;
-  }
   memset(col, 0, n * sizeof *col);
   size_t d = k - 6, l0 = s->dofs[d].link, end = s->lend[l0];
   int mode = s->dofs[d].kind == SD_MODE;
@@ -338,6 +332,30 @@ static void mass_column(titop_sim *s, size_t k, double *col) {
   }
 }
 
+/* The root's 6 x 6 block of the mass matrix: at rest with every other dof locked each link moves
+ * rigidly with the root, so the block is the composite rigid-body inertia of the tree at the root,
+ * Ic_p += X^T Ic_c X from the leaves up (Featherstone Table 6.2, CRBA). One pass of 6 transformed
+ * columns per link instead of six full inverse-dynamics passes; the root columns' other rows are
+ * the root rows of the other columns (symmetry). */
+static void root_block(titop_sim *s, double *M) {
+  for (size_t i = 0; i < s->nlink; i++) memcpy(s->links[i].Ic, s->links[i].Isp, sizeof s->links[i].Ic);
+  for (size_t i = s->nlink; i-- > 1;) {
+    sim_link *l = &s->links[i];
+    double *ip = s->links[l->parent].Ic;
+    for (int j = 0; j < 6; j++) {
+      double e[6] = {0}, m[6], f[6];
+      e[j] = 1.0;
+      xmot(l, e, m);
+      mv6(l->Ic, m, f);
+      xfor_add(l, f, ip + 6 * j);
+    }
+  }
+  for (size_t j = 0; j < 6; j++) {
+    for (size_t i = 0; i < 6; i++) M[i + s->n * j] = s->links[0].Ic[i + 6 * j];
+    for (size_t i = 6; i < s->n; i++) M[i + s->n * j] = M[j + s->n * i];
+  }
+}
+
 /* ---- the state derivative ----------------------------------------------------------------------- */
 
 /* Applied generalised forces: springs, dampers, modal stiffness and damping, isolators, and the
@@ -385,7 +403,8 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
   memset(s->acc, 0, n * sizeof *s->acc);
   rnea(s, vel, s->acc, u, s->tau);
   /* mass matrix, column by column (Featherstone 6.1) */
-  for (size_t k = 0; k < n; k++) mass_column(s, k, s->M + n * k);
+  for (size_t k = 6; k < n; k++) mass_column(s, k, s->M + n * k);
+  root_block(s, s->M);
   for (size_t j = 0; j < n; j++) /* symmetrise: the two triangles agree to round-off */
     for (size_t i = j + 1; i < n; i++) s->M[i + n * j] = 0.5 * (s->M[i + n * j] + s->M[j + n * i]);
   /* Cholesky (LAPACK dpotrf/dpotrs, the lower triangle) */

@@ -44,6 +44,7 @@ typedef struct sim_link {
   double R[9], pt[3]; /* rotation child -> parent, origin in parent coordinates */
   double A[9], o[3];  /* absolute orientation (link -> inertial), origin (inertial) */
   double V[6], Ac[6], f[6];
+  double Ic[36]; /* composite spatial inertia of its subtree, all joints and modes locked (sim_dyn.c) */
 } sim_link;
 
 typedef enum sim_dkind { SD_ROOT, SD_JOINT, SD_ISO, SD_ROTOR, SD_MODE, SD_SLOSH } sim_dkind;
