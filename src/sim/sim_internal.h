@@ -165,6 +165,9 @@ struct titop_sim {
   size_t nsamp, scap;
   double *ht, *hx, *hu, *hy;
   void *cv; /* CVODE state (sim_cvode.c) */
+  /* TITOP_SIM_EXPRK4 (sim_exp.c): L (m x m, m = nx - 7), the step's 6 ETDRK4 matrices for the step
+   * xh (0: to compute), those of a shorter sub-step, workspaces */
+  double *xl, *xe, *xe1, *xw, *xv, xh;
 };
 
 /* sim_model.c */
@@ -200,6 +203,15 @@ void sim__sensor_reset(titop_sim *s);
 int sim__sensor_due(const titop_sim *s, double t);
 void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);
+
+/* sim_run.c: the state x (nx) at t is finite, else TITOP_E_NONFINITE naming the state */
+titop_status sim__check_state(const titop_sim *s, const double *x, double t);
+
+/* sim_exp.c: one ETDRK4 step of length h from (t, s->x), commands held; forget L (the next step
+ * linearises again); release the matrices */
+titop_status sim__exp_step(titop_sim *s, double t, double h);
+void sim__exp_reset(titop_sim *s);
+void sim__exp_free(titop_sim *s);
 
 /* sim_cvode.c */
 titop_status sim__cvode_advance(titop_sim *s, double tout, int reinit);

@@ -134,7 +134,7 @@ static titop_status sample(titop_sim *s, size_t kctl, size_t krec, size_t kpwm) 
   return TITOP_OK;
 }
 
-static titop_status check_state(const titop_sim *s, const double *x, double t) {
+titop_status sim__check_state(const titop_sim *s, const double *x, double t) {
   for (size_t i = 0; i < s->nx; i++)
     if (!isfinite(x[i])) RUN_FAIL(TITOP_E_NONFINITE, "state '%s' is %g at t = %.9g", s->xnames[i], x[i], t);
   return TITOP_OK;
@@ -146,13 +146,13 @@ static titop_status rk4_step(titop_sim *s, double t, double h) {
   titop_status st;
   if ((st = sim__deriv(s, t, s->x, s->u, s->k1)) < 0) return st;
   for (size_t i = 0; i < nx; i++) s->xt[i] = s->x[i] + 0.5 * h * s->k1[i];
-  if ((st = check_state(s, s->xt, t + 0.5 * h)) < 0 || (st = sim__deriv(s, t + 0.5 * h, s->xt, s->u, s->k2)) < 0) return st;
+  if ((st = sim__check_state(s, s->xt, t + 0.5 * h)) < 0 || (st = sim__deriv(s, t + 0.5 * h, s->xt, s->u, s->k2)) < 0) return st;
   for (size_t i = 0; i < nx; i++) s->xt[i] = s->x[i] + 0.5 * h * s->k2[i];
-  if ((st = check_state(s, s->xt, t + 0.5 * h)) < 0 || (st = sim__deriv(s, t + 0.5 * h, s->xt, s->u, s->k3)) < 0) return st;
+  if ((st = sim__check_state(s, s->xt, t + 0.5 * h)) < 0 || (st = sim__deriv(s, t + 0.5 * h, s->xt, s->u, s->k3)) < 0) return st;
   for (size_t i = 0; i < nx; i++) s->xt[i] = s->x[i] + h * s->k3[i];
-  if ((st = check_state(s, s->xt, t + h)) < 0 || (st = sim__deriv(s, t + h, s->xt, s->u, s->k4)) < 0) return st;
+  if ((st = sim__check_state(s, s->xt, t + h)) < 0 || (st = sim__deriv(s, t + h, s->xt, s->u, s->k4)) < 0) return st;
   for (size_t i = 0; i < nx; i++) s->xt[i] = s->x[i] + h / 6.0 * (s->k1[i] + 2.0 * s->k2[i] + 2.0 * s->k3[i] + s->k4[i]);
-  if ((st = check_state(s, s->xt, t + h)) < 0) return st;
+  if ((st = sim__check_state(s, s->xt, t + h)) < 0) return st;
   memcpy(s->x, s->xt, nx * sizeof *s->x);
   return TITOP_OK;
 }
@@ -182,6 +182,7 @@ static titop_status rk4_stable(titop_sim *s) {
 void titop_sim_free(titop_sim *s) {
   if (!s) return;
   sim__cvode_free(s);
+  sim__exp_free(s);
   for (size_t i = 0; i < s->nlink; i++) {
     free(s->links[i].L);
     free(s->links[i].mphi);
@@ -293,7 +294,7 @@ titop_status titop_sim_new(const titop_spec *spec, size_t n, const char *const *
 titop_status titop_sim_set_method(titop_sim *s, titop_sim_method method, double step, double rtol, double atol) {
   TITOP_ENTER();
   if (!s) TITOP_FAIL(TITOP_E_NULL, "sim is NULL");
-  if (method != TITOP_SIM_RK4 && method != TITOP_SIM_CVODE) TITOP_FAIL(TITOP_E_ARG, "method: unknown (%d)", (int)method);
+  if (method != TITOP_SIM_RK4 && method != TITOP_SIM_CVODE && method != TITOP_SIM_EXPRK4) TITOP_FAIL(TITOP_E_ARG, "method: unknown (%d)", (int)method);
   if (!isfinite(step)) TITOP_FAIL(TITOP_E_NONFINITE, "step is %g", step);
   if (!(step > 0.0)) TITOP_FAIL(TITOP_E_ARG, "step = %g must be > 0", step);
   if (method == TITOP_SIM_CVODE) {
@@ -306,6 +307,7 @@ titop_status titop_sim_set_method(titop_sim *s, titop_sim_method method, double 
   s->method = method;
   s->step = step;
   sim__cvode_free(s);
+  sim__exp_reset(s);
   return TITOP_OK;
 }
 
@@ -352,7 +354,7 @@ titop_status titop_sim_set_state(titop_sim *s, size_t n, const double *x) {
   TITOP_ENTER();
   if (!s || !x) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", s ? "x" : "sim");
   if (n != s->nx) TITOP_FAIL(TITOP_E_DIM, "n = %zu, the simulation has %zu states", n, s->nx);
-  titop_status st = check_state(s, x, s->t);
+  titop_status st = sim__check_state(s, x, s->t);
   if (st < 0) return st;
   double qn = sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
   if (!(qn > 0.0)) TITOP_FAIL(TITOP_E_ARG, "x[3..6]: the quaternion is zero");
@@ -362,6 +364,7 @@ titop_status titop_sim_set_state(titop_sim *s, size_t n, const double *x) {
   s->kstep = 0;
   clear_history(s);
   sim__cvode_free(s);
+  sim__exp_reset(s); /* linearised again at the new state */
   return TITOP_OK;
 }
 
@@ -378,7 +381,7 @@ titop_status titop_sim_get_state(const titop_sim *s, size_t n, double *x) {
 titop_status titop_sim_deriv(titop_sim *s, double t, const double *x, const double *u, double *dx) {
   TITOP_ENTER();
   if (!s || !x || !dx) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", !s ? "sim" : !x ? "x" : "dx");
-  titop_status st = check_state(s, x, t);
+  titop_status st = sim__check_state(s, x, t);
   if (st < 0) return st;
   if (u)
     for (size_t i = 0; i < s->nin; i++)
@@ -430,6 +433,8 @@ titop_status titop_sim_run(titop_sim *s, double duration) {
       s->seg_mid = 0.5 * (t + te);
       if (s->method == TITOP_SIM_RK4) {
         st = rk4_step(s, t, te - t);
+      } else if (s->method == TITOP_SIM_EXPRK4) {
+        st = sim__exp_step(s, t, te - t);
       } else {
         s->t = t;
         st = sim__cvode_advance(s, te, reinit);
@@ -621,6 +626,7 @@ titop_status titop_sim_set_effects(titop_sim *s, unsigned mask) {
   s->effects = mask;
   sim__wheel_effects(s);
   sim__cvode_free(s); /* the right-hand side changed */
+  sim__exp_reset(s);
   return TITOP_OK;
 }
 
