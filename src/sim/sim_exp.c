@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include <cblas.h>
+#include <lapacke.h>
 
 #include "err.h"
 #include "sim_internal.h"
@@ -58,20 +59,26 @@ static void root_rows(size_t m, size_t nd, double alpha, const double *a, double
  * (2.35)); the pose's blocks are the same with every phi_k replaced by h phi_{k+1} (the top-right
  * block of phi_k(h W), W = [0 C; 0 L]). phi_4 of B = hL / 2^s by Horner's rule on its Taylor
  * series, phi_{k-1} = B phi_k + I / (k-1)!, then s modified squarings (Skaflestad-Wright); the one
- * before last gives the half step. Workspace s->xw: 7 m^2. */
+ * before last gives the half step. Workspace s->xw: 7 m^2, s->xv + 4 m: the balancing. */
 static void etd_matrices(titop_sim *s, double h, double *e) {
   size_t m = s->nx - 7, mm2 = m * m, nd = s->ndof;
-  double *b = s->xw, *f[5], *t = s->xw + 6 * mm2, nrm = 0.0, *r = e + XE_N * mm2;
+  double *b = s->xw, *f[5], *t = s->xw + 6 * mm2, nrm = 0.0, *r = e + XE_N * mm2, *dsc = s->xv + 4 * m;
   for (int k = 0; k < 5; k++) f[k] = s->xw + (size_t)(k + 1) * mm2;
+  /* balance: B = D^-1 L D with D the powers of 2 of LAPACK dgebal (exact in binary), so that the
+   * positions' and speeds' units do not inflate the norm and the number of squarings; then
+   * phi_k(L) = D phi_k(B) D^-1 */
+  memcpy(b, s->xl, mm2 * sizeof *b);
+  lapack_int ilo, ihi;
+  LAPACKE_dgebal_work(LAPACK_COL_MAJOR, 'S', (lapack_int)m, b, (lapack_int)m, &ilo, &ihi, dsc);
   for (size_t i = 0; i < m; i++) {
     double rs = 0.0;
-    for (size_t j = 0; j < m; j++) rs += fabs(s->xl[i + m * j]);
+    for (size_t j = 0; j < m; j++) rs += fabs(b[i + m * j]);
     nrm = fmax(nrm, h * rs);
   }
   int sq = nrm > TAYLOR_NORM ? (int)ceil(log2(nrm / TAYLOR_NORM)) : 0;
   if (sq < 1) sq = 1; /* the half step is the squaring before last */
   double sc = ldexp(h, -sq), fact = 1.0;
-  for (size_t i = 0; i < mm2; i++) b[i] = sc * s->xl[i];
+  for (size_t i = 0; i < mm2; i++) b[i] *= sc;
   for (int k = 1; k < TAYLOR_TERMS + 4; k++) fact *= k; /* (TAYLOR_TERMS + 3)! */
   memset(f[4], 0, mm2 * sizeof *t);
   for (size_t i = 0; i < m; i++) f[4][i + m * i] = 1.0 / fact;
@@ -117,6 +124,12 @@ static void etd_matrices(titop_sim *s, double h, double *e) {
   root_rows(m, nd, 2.0 * h * h, t, r + XR_G2 * 6 * m);
   for (size_t i = 0; i < mm2; i++) t[i] = 4.0 * f[4][i] - f[3][i];
   root_rows(m, nd, h * h, t, r + XR_G3 * 6 * m);
+  for (int k = 0; k < XE_N; k++) /* undo the balancing: entry (i, j) times d_i / d_j */
+    for (size_t j = 0; j < m; j++)
+      for (size_t i = 0; i < m; i++) e[(size_t)k * mm2 + i + m * j] *= dsc[i] / dsc[j];
+  for (int k = 0; k < XR_N; k++)
+    for (size_t j = 0; j < m; j++)
+      for (size_t i = 0; i < 6; i++) r[(size_t)k * 6 * m + i + 6 * j] *= dsc[nd + i] / dsc[j];
 }
 
 /* L from the linearisation at the current state (the rows and columns of z = [r; th; y] past the
@@ -130,7 +143,7 @@ static titop_status setup(titop_sim *s) {
       (st = titop__calloc(XE_N * mm2 + XR_N * 6 * m, sizeof *s->xe, &s->xe)) >= 0 &&
       (st = titop__calloc(XE_N * mm2 + XR_N * 6 * m, sizeof *s->xe1, &s->xe1)) >= 0 &&
       (st = titop__calloc(7 * mm2, sizeof *s->xw, &s->xw)) >= 0)
-    st = titop__calloc(4 * m, sizeof *s->xv, &s->xv);
+    st = titop__calloc(5 * m, sizeof *s->xv, &s->xv);
   if (st < 0) return titop__err_wrap(st, "titop_sim_run");
   if ((st = titop_sim_linearize(s, &g)) < 0 || (st = titop_ss_get_abcd(g, &a, NULL, NULL, NULL)) < 0) {
     titop_ss_free(g);

@@ -7,9 +7,8 @@
  *    x(0) = a at rest, x(t) = a cos(W t), W = w sqrt(1 + m/M), and the centre of mass stays put:
  *    bus.x = m (a - x) / (M + m) (oracle: the two-body problem by hand). With a step of 0.01 s,
  *    W h = 20.1, seven times RK4's stability limit (RK4 refuses the step), ETDRK4 integrates the
- *    linear part exactly; what is left is L's own error (central differences, round-off
- *    eps |f| / h_fd ~ 1e-11 relative) carried by the explicit stages over 320 periods: 1e-9 of a
- *    (measured 2.0e-10).
+ *    linear part exactly; what is left is the round-off of the phi-functions (a few squarings of the
+ *    balanced matrix) and of L's central differences, over 320 periods: 1e-10 of a (measured 3.1e-12).
  * 2. The nonlinear SPEC_FLEX spacecraft (spinning wheels, an isolator, a flexible array on a sprung
  *    joint, every dof moving, constant commands) over 2 s: the states against classical RK4 at a
  *    40 times smaller step (a different algorithm, its own error 1e-11 of the peaks), relative to each
@@ -82,7 +81,7 @@ static void test_stiff_linear_exact(void **state) {
     e = fmax(e, fabs(hx[ib + nx * k] - m * (a - xr) / (M + m)) / a);
   }
   print_message("EXPRK4, W h = %.1f: slosh and bus displacement %.2e of the amplitude\n", W * h, e);
-  assert_true(e < 1e-9);
+  assert_true(e < 1e-10);
   free(x0);
   titop_sim_free(sim);
   titop_spec_free(spec);
