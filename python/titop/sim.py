@@ -8,7 +8,7 @@ import numpy as np
 from ._lib import CHAN_INPUT, CHAN_OUTPUT, CHAN_STATE, Error, check, lib, size_t, voidp
 from .spec import Spec
 
-RK4, CVODE = 0, 1
+RK4, CVODE, EXPRK4 = 0, 1, 2
 EFFECT_GRAVITY_GRADIENT, EFFECT_SRP, EFFECT_WHEEL_LIMITS, EFFECT_WHEEL_FRICTION = 0x01, 0x02, 0x04, 0x08
 EFFECT_WHEEL_IMBALANCE, EFFECT_THRUSTER_PWM, EFFECT_SENSORS, EFFECT_ALL = 0x10, 0x20, 0x40, 0x7F
 _SERIES = {"t": 0, "x": 1, "states": 1, "y": 2, "outputs": 2, "u": 3, "inputs": 3}
@@ -78,8 +78,9 @@ class Sim:
 
     # ---- settings -------------------------------------------------------------------------------
     def set_method(self, method="rk4", step=None, rtol=1e-8, atol=1e-10):
-        """"rk4" (fixed step) or "cvode" (step: the grid of records and controller); step None: the current one."""
-        m = {"rk4": RK4, "cvode": CVODE}[method] if isinstance(method, str) else int(method)
+        """"rk4" or "exprk4" (fixed step; exprk4: the linearised elastic dynamics exactly, docs/simulator.md S7b) or
+        "cvode" (step: the grid of records and controller); step None: the current one."""
+        m = {"rk4": RK4, "cvode": CVODE, "exprk4": EXPRK4}[method] if isinstance(method, str) else int(method)
         if step is None:
             step = self.step
         check(lib.titop_sim_set_method(self._h, m, float(step), float(rtol), float(atol)))

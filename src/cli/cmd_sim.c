@@ -129,7 +129,7 @@ static int write_mat(const sim_args *a, titop_sim *sim, const char *status, cons
                           {"output_names", 0, 0, NULL, yn},
                           {"input_names", 0, 0, NULL, un},
                           {"settings", 1, 4, settings, NULL},
-                          {"method", 0, 0, NULL, a->method == TITOP_SIM_CVODE ? "cvode" : "rk4"},
+                          {"method", 0, 0, NULL, a->method == TITOP_SIM_CVODE ? "cvode" : a->method == TITOP_SIM_EXPRK4 ? "exprk4" : "rk4"},
                           {"spec", 0, 0, NULL, titop_spec_name(spec)[0] ? titop_spec_name(spec) : a->spec},
                           {"controller", 0, 0, NULL, a->controller ? a->controller : ""},
                           {"status", 0, 0, NULL, status}};
@@ -227,7 +227,8 @@ static int parse(int argc, char **argv, const cli_verb *v, int lin, sim_args *a)
       case OPT_METHOD:
         if (strcmp(optarg, "rk4") == 0) a->method = TITOP_SIM_RK4;
         else if (strcmp(optarg, "cvode") == 0) a->method = TITOP_SIM_CVODE;
-        else rc = cli_usage(v, "--method %s: expected rk4 or cvode", optarg);
+        else if (strcmp(optarg, "exprk4") == 0) a->method = TITOP_SIM_EXPRK4;
+        else rc = cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
         break;
       case OPT_SEED:
         a->seed = strtoull(optarg, &end, 0);
@@ -343,7 +344,7 @@ int cmd_sim(int argc, char **argv) {
     if (plug) titop_sim_plugin_get(plug, &rate, NULL, NULL);
     if (!a.quiet)
       fprintf(stderr, "titop sim: %s: %zu states, %zu commands, %zu outputs; %s, %g s%s%s\n", a.spec, nx, nu, ny,
-              a.method == TITOP_SIM_CVODE ? "CVODE" : "RK4", T, plug ? ", controller " : "",
+              a.method == TITOP_SIM_CVODE ? "CVODE" : a.method == TITOP_SIM_EXPRK4 ? "EXPRK4" : "RK4", T, plug ? ", controller " : "",
               plug ? a.controller : "");
     /* about PROGRESS_CHUNKS pieces, each a whole number of controller periods and records */
     double piece = T;

@@ -95,7 +95,7 @@ static const cli_verb verbs[] = {
      "  (row k = mode k at the port), points; --keep K the lowest K cantilever modes; --spec\n"
      "  writes a \"flexible\" body (docs/spec.md) holding the same data with damping XI.\n"},
     {"sim", cmd_sim, "time histories of the nonlinear simulator (optionally with a controller library)",
-     "usage: titop sim SPEC [--set NAME=VALUE ...] [--duration T] [--seed S] [--method rk4|cvode]\n"
+     "usage: titop sim SPEC [--set NAME=VALUE ...] [--duration T] [--seed S] [--method rk4|exprk4|cvode]\n"
      "                 [--step DT] [--rtol R --atol A] [--record DT] [--input NAME=VALUE ...]\n"
      "                 [--state NAME=VALUE ...] [--controller lib.so [--controller-args STR]]\n"
      "                 [--ideal] [-o run.mat] [--csv DIR] [--quiet]\n"
