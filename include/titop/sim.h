@@ -108,17 +108,24 @@ TITOP_API void titop_sim_free(titop_sim *sim);
 /* ---- configuration --------------------------------------------------------------------- */
 
 /* titop_sim_set_method -- integrator and its settings.
- * Arguments: method [in] TITOP_SIM_RK4 or TITOP_SIM_CVODE;
+ * Arguments: method [in] TITOP_SIM_RK4, TITOP_SIM_EXPRK4 or TITOP_SIM_CVODE;
  *            step   [in] the time grid (s, > 0; default the spec's simulation.step, else 1e-3 s): RK4's
- *                   fixed step; with CVODE the grid on which the controller and the records fall (the
- *                   solver chooses its own steps in between);
+ *                   and EXPRK4's fixed step; with CVODE the grid on which the controller and the records
+ *                   fall (the solver chooses its own steps in between);
  *            rtol, atol [in] CVODE relative and absolute tolerances (> 0; not referenced for RK4).
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (unknown method, step <= 0, tolerances <= 0 for CVODE);
  *            TITOP_E_NONFINITE.
- * Method:    RK4: classical Runge-Kutta (Basilisk's and 42's default, simulation.md A.5, B.1); CVODE:
+ * Method:    RK4: classical Runge-Kutta (Basilisk's and 42's default, simulation.md A.5, B.1); EXPRK4:
+ *            exponential RK4 (Cox-Matthews ETDRK4, docs/simulator.md (S7b) [sim-exprk4]): the positions'
+ *            and speeds' block L of the model linearised at the first step's state is integrated
+ *            exactly by e^{hL} and phi_k(hL), the remainder f - L y by four stages, so no stiff mode
+ *            limits the step (the phi-functions cost O(m^3), m = nx - 7, once per setting and per
+ *            thruster-cut sub-step; each step 4 evaluations and 13 m x m products); CVODE:
  *            Adams-Moulton orders 1-12 with Newton iterations on a dense difference-quotient
  *            Jacobian (SUNDIALS 6.4), restarted when the commands jump.
- * Verified:  tests/sim/test_sim_conservation.c (RK4 order, CVODE run), tests/sim/test_sim_errors.c. */
+ * Verified:  tests/sim/test_sim_conservation.c (RK4 order, CVODE run), tests/sim/test_sim_exprk4.c (EXPRK4:
+ *            a stiff closed form at 7 times RK4's limit, a nonlinear case against RK4),
+ *            tests/sim/test_sim_errors.c. */
 TITOP_API titop_status titop_sim_set_method(titop_sim *sim, titop_sim_method method, double step, double rtol,
                                             double atol);
 

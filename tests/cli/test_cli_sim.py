@@ -14,7 +14,8 @@ Oracles, all outside titop:
 - `titop linearize` against the LFT (`titop eval --set ...` at the same values): frequency
   responses on the shared channels by numpy dense solves, 200 frequencies, error relative to the
   peak <= 1e-5 (issue 8, What must be shown 3).
-- Determinism: two runs with the same arguments give byte-identical CSV files; on the SPCM
+- Determinism: two runs with the same arguments give byte-identical CSV files (and CVODE, and EXPRK4 at ten
+  times the step, agree with them); on the SPCM
   (data/spcm.json, with its sensor noise) the same --seed gives byte-identical histories, another
   seed changes only the noisy sensor outputs (What must be shown 5).
 - Bad input: an unknown parameter, an unstable RK4 step, a library that does not load, a
@@ -201,6 +202,15 @@ def test_determinism_and_cvode(tmp_path):
     cols = [yn.index(n) for n in ("bus.wx", "bus.wy", "bus.wz")]
     assert y1.shape == y2.shape
     assert np.max(np.abs(y1[:, cols] - y2[:, cols])) < 1e-6 * np.max(np.abs(y1[:, cols]))
+    # EXPRK4 at ten times the step agrees with RK4 as well (docs/simulator.md S7b; 1e-6 of the peak bus rate)
+    d = tmp_path / "ex"
+    d.mkdir()
+    r = run("sim", spec, "--set", "sigma_SA=0.3", "--duration", 0.5, "--method", "exprk4", "--step", 1e-2,
+            "--record", 0.01, "--input", "rw1.Tm=0.01", "--csv", d, "--quiet")
+    assert r.returncode == 0, r.stderr
+    _, y3 = read_csv(d / "outputs.csv")
+    assert y1.shape == y3.shape
+    assert np.max(np.abs(y1[:, cols] - y3[:, cols])) < 1e-6 * np.max(np.abs(y1[:, cols]))
 
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
