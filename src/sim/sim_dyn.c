@@ -5,14 +5,14 @@
  * References: R. Featherstone, Rigid Body Dynamics Algorithms, Springer 2008 (spatial
  * algebra, Table 5.1 RNEA, section 6.1 mass matrix from inverse dynamics); P. W. Likins,
  * "Dynamics and control of flexible space vehicles", JPL TR 32-1329, 1970 (hybrid
- * coordinates); the joint-space equations solved by LAPACK dpotrf/dpotrs. Spatial vectors are written translation first, V = [v; w] with v the velocity
+ * coordinates); the joint-space equations solved by the sparse L^T L factorisation along the dof
+ * tree (Featherstone section 6.5, Tables 6.3-6.4). Spatial vectors are written translation first, V = [v; w] with v the velocity
  * of the body point at the link origin, f = [F; M] with M about the origin.
  */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
 
-#include <lapacke.h>
 
 #include "err.h"
 #include "sim_internal.h"
@@ -356,6 +356,58 @@ static void root_block(titop_sim *s, double *M) {
   }
 }
 
+/* The mass matrix's dof tree (Featherstone 6.5, branch-induced sparsity): lam[k] < k is the dof
+ * before k on its path to the root -- the previous dof of the same link, else the last dof of the
+ * nearest ancestor link that has one (the root's 6 speeds in a chain) -- SIZE_MAX for dof 0. M_ij is
+ * 0 unless i and j lie on one path (a unit acceleration of dof j at rest moves only j's subtree and
+ * its reaction climbs j's ancestors; a link's modes and joint count as one link), so M = L^T L
+ * stays within the pattern. lastd: workspace of nlink entries. Returns -1 when the dofs are not
+ * grouped by link in link order (the builders' invariant the factorisation relies on). */
+int sim__dof_tree(const titop_sim *s, size_t *lam, size_t *lastd) {
+  size_t d = 0;
+  for (size_t k = 0; k < 6; k++) lam[k] = k ? k - 1 : SIZE_MAX;
+  for (size_t i = 0; i < s->nlink; i++) {
+    size_t last = i ? lastd[s->links[i].parent] : 5;
+    for (; d < s->ndof && s->dofs[d].link == i; d++) {
+      lam[6 + d] = last;
+      last = 6 + d;
+    }
+    lastd[i] = last;
+  }
+  return d == s->ndof ? 0 : -1;
+}
+
+/* M = L^T L in place (the lower triangle), along the dof tree: Featherstone Table 6.3 (LTL), no
+ * fill-in; O(n d^2) for depth d instead of n^3 / 3. Returns the first non-positive pivot + 1, 0 when
+ * M is positive definite. */
+static size_t ltl_factor(const titop_sim *s, double *M) {
+  size_t n = s->n;
+  const size_t *lam = s->lam;
+  for (size_t k = n; k-- > 0;) {
+    if (!(M[k + n * k] > 0.0)) return k + 1;
+    double dk = sqrt(M[k + n * k]);
+    M[k + n * k] = dk;
+    for (size_t i = lam[k]; i != SIZE_MAX; i = lam[i]) M[k + n * i] /= dk;
+    for (size_t i = lam[k]; i != SIZE_MAX; i = lam[i])
+      for (size_t j = i; j != SIZE_MAX; j = lam[j]) M[i + n * j] -= M[k + n * i] * M[k + n * j];
+  }
+  return 0;
+}
+
+/* x = (L^T L)^-1 x: L^T by back-substitution, then L forward (Featherstone Table 6.4). */
+static void ltl_solve(const titop_sim *s, const double *L, double *x) {
+  size_t n = s->n;
+  const size_t *lam = s->lam;
+  for (size_t i = n; i-- > 0;) {
+    x[i] /= L[i + n * i];
+    for (size_t j = lam[i]; j != SIZE_MAX; j = lam[j]) x[j] -= L[i + n * j] * x[i];
+  }
+  for (size_t i = 0; i < n; i++) {
+    for (size_t j = lam[i]; j != SIZE_MAX; j = lam[j]) x[i] -= L[i + n * j] * x[j];
+    x[i] /= L[i + n * i];
+  }
+}
+
 /* ---- the state derivative ----------------------------------------------------------------------- */
 
 /* Applied generalised forces: springs, dampers, modal stiffness and damping, isolators, and the
@@ -407,15 +459,13 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
   root_block(s, s->M);
   for (size_t j = 0; j < n; j++) /* symmetrise: the two triangles agree to round-off */
     for (size_t i = j + 1; i < n; i++) s->M[i + n * j] = 0.5 * (s->M[i + n * j] + s->M[j + n * i]);
-  /* Cholesky (LAPACK dpotrf/dpotrs, the lower triangle) */
-  lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, s->M, (lapack_int)n);
-  if (info > 0)
+  size_t bad = ltl_factor(s, s->M);
+  if (bad)
     return titop__err_set(TITOP_E_NOTSPD, "titop_sim", "mass matrix not positive definite at t = %.9g (pivot of '%s')", t,
-                          s->xnames[7 + nd + (size_t)info - 1]);
-  if (info < 0) return titop__err_set(TITOP_E_LAPACK, "titop_sim", "dpotrf: argument %d", (int)-info);
+                          s->xnames[7 + nd + bad - 1]);
   applied(s, x, u, s->rhs);
   for (size_t i = 0; i < n; i++) s->rhs[i] -= s->tau[i];
-  LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, 1, s->M, (lapack_int)n, s->rhs, (lapack_int)n);
+  ltl_solve(s, s->M, s->rhs);
   /* kinematic equations (S1): r' = A(q) v, q' = q (x) [0; w] / 2, positions' = speeds */
   const double *q = x + 3, *w = vel + 3;
   double a[9];

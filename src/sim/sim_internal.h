@@ -161,6 +161,7 @@ struct titop_sim {
   double *M, *rhs, *tau, *acc, *k1, *k2, *k3, *k4, *xt, *y;
   size_t *lend;   /* per link: one past the last index of its subtree (links are in depth-first order) */
   unsigned char *desc; /* workspace: link in the subtree of the current mass-matrix column */
+  size_t *lam;    /* per dof: its parent in the mass matrix's dof tree (sim__dof_tree), SIZE_MAX: none */
   /* histories */
   size_t nsamp, scap;
   double *ht, *hx, *hu, *hy;
@@ -180,6 +181,7 @@ void sim__kinematics(titop_sim *s, double t, const double *x);
 void sim__invariants(titop_sim *s, double t, const double *x, double inv[8]);
 void sim__outputs(titop_sim *s, double t, const double *x, double *y);
 void sim__quat_dcm(const double q[4], double a[9]);
+int sim__dof_tree(const titop_sim *s, size_t *lam, size_t *lastd);
 
 /* sim_env.c */
 titop_status sim__env_build(titop_sim *s, const titop_spec *spec);

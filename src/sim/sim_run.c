@@ -210,6 +210,7 @@ void titop_sim_free(titop_sim *s) {
   free(s->y);
   free(s->lend);
   free(s->desc);
+  free(s->lam);
   free(s->ht);
   free(s->hx);
   free(s->hu);
@@ -255,11 +256,16 @@ titop_status titop_sim_new(const titop_spec *spec, size_t n, const char *const *
   if (st >= 0) st = titop__calloc(s->nlink, sizeof *s->desc, &s->desc);
   if (st >= 0) st = titop__calloc(s->nin ? s->nin : 1, sizeof *s->ueff, &s->ueff);
   if (st >= 0) st = titop__calloc(nx, sizeof *s->xs, &s->xs);
+  if (st >= 0) st = titop__calloc(nn, sizeof *s->lam, &s->lam);
   if (st >= 0) { /* subtree ends: parents precede their children */
     for (size_t i = 0; i < s->nlink; i++) s->lend[i] = i + 1;
     for (size_t i = s->nlink; i-- > 1;)
       if (s->lend[i] > s->lend[s->links[i].parent]) s->lend[s->links[i].parent] = s->lend[i];
   }
+  size_t *lastd = NULL;
+  if (st >= 0 && (st = titop__calloc(s->nlink, sizeof *lastd, &lastd)) >= 0 && sim__dof_tree(s, s->lam, lastd) < 0)
+    st = titop__err_set(TITOP_E_MISUSE, __func__, "internal: the dofs are not in link order");
+  free(lastd);
   if (st < 0) {
     titop_sim_free(s);
     return titop__err_wrap(st, __func__);
