@@ -76,6 +76,19 @@ def test_run_history_closed_form():
     assert np.all(u[:, 6] == 0.1)
 
 
+def test_exprk4_closed_form():
+    # the same closed form through the binding's "exprk4" (docs/simulator.md S7b): bus rate and wheel speed
+    s = titop.Sim(titop.Spec(text=SPEC_WHEEL), {"RW_speed": 80.0})
+    s.set_method("exprk4", step=0.01)
+    s.set_record_interval(0.1)
+    s.set_input("rw.Tm", 0.1)
+    s.run(2.0)
+    t, y, yn = s.history("t"), s.history("y"), s.names("outputs")
+    assert t.shape == (21,)
+    assert np.max(np.abs(y[:, yn.index("bus.wz")] + 0.1 * t / 200.0)) < 1e-12
+    assert np.max(np.abs(y[:, yn.index("TACH.Omega")] - (80 + 0.1 * t * (1 / 0.08 + 1 / 200.0)))) < 1e-10
+
+
 def test_python_controller_equals_held_input():
     a = wheel_sim()
     a.set_input("rw.Tm", 0.1)
