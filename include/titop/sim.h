@@ -58,7 +58,7 @@ typedef struct titop_sim titop_sim;
 typedef enum titop_sim_method {
   TITOP_SIM_RK4 = 0,   /* classical fixed-step Runge-Kutta, order 4 (default) */
   TITOP_SIM_CVODE = 1, /* SUNDIALS CVODE, variable-order Adams-Moulton, Newton with a dense solver */
-  TITOP_SIM_EXPRK4 = 2 /* fixed-step Lawson RK4: the linearised elastic dynamics integrated exactly */
+  TITOP_SIM_EXPRK4 = 2 /* fixed-step exponential RK4 (ETDRK4): the linearised elastic dynamics exactly */
 } titop_sim_method;
 
 /* The recorded time histories. */
