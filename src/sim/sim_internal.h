@@ -167,8 +167,7 @@ struct titop_sim {
   double *ht, *hx, *hu, *hy;
   void *cv; /* CVODE state (sim_cvode.c) */
   /* TITOP_SIM_EXPRK4 (sim_exp.c): L (m x m, m = nx - 7), the 6 ETDRK4 matrices (m x m) and the pose's 6
-   * row blocks (6 x m) for the step
-   * xh (0: to compute), the same for a shorter sub-step, workspaces */
+   * row blocks (6 x m) for the step xh (0: to compute), the same for a shorter sub-step, workspaces */
   double *xl, *xe, *xe1, *xw, *xv, xh;
 };
 
