@@ -5,14 +5,14 @@
  * References: R. Featherstone, Rigid Body Dynamics Algorithms, Springer 2008 (spatial
  * algebra, Table 5.1 RNEA, section 6.1 mass matrix from inverse dynamics); P. W. Likins,
  * "Dynamics and control of flexible space vehicles", JPL TR 32-1329, 1970 (hybrid
- * coordinates); the joint-space equations solved by LAPACK dpotrf/dpotrs. Spatial vectors are written translation first, V = [v; w] with v the velocity
+ * coordinates); the joint-space equations solved by the sparse L^T L factorisation along the dof
+ * tree (Featherstone section 6.5, Tables 6.3-6.4). Spatial vectors are written translation first, V = [v; w] with v the velocity
  * of the body point at the link origin, f = [F; M] with M about the origin.
  */
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
 
-#include <lapacke.h>
 
 #include "err.h"
 #include "sim_internal.h"
@@ -277,18 +277,12 @@ static void rnea(titop_sim *s, const double *vel, const double *acc, const doubl
   }
 }
 
-/* Column k of the mass matrix: the generalised forces of a unit acceleration of dof k at rest
- * (Featherstone 6.1). A root dof moves every link: the full pass. Any other dof moves only the
- * subtree of its link (a modal coordinate: no link at all), and its reaction climbs the chain of
- * ancestors; every other entry is 0. Same arithmetic on the links it touches as rnea(). */
+/* Column k >= 6 of the mass matrix: the generalised forces of a unit acceleration of dof k at rest
+ * (Featherstone 6.1). A non-root dof moves only the subtree of its link (a modal coordinate: no
+ * link at all), and its reaction climbs the chain of ancestors; every other entry is 0. Same
+ * arithmetic on the links it touches as rnea(). The root's columns: root_block(). */
 static void mass_column(titop_sim *s, size_t k, double *col) {
   size_t n = s->n;
-  if (k < 6) {
-    s->acc[k] = 1.0;
-    rnea(s, NULL, s->acc, NULL, col);
-    s->acc[k] = 0.0;
-    return;
-  }
   memset(col, 0, n * sizeof *col);
   size_t d = k - 6, l0 = s->dofs[d].link, end = s->lend[l0];
   int mode = s->dofs[d].kind == SD_MODE;
@@ -337,6 +331,82 @@ static void mass_column(titop_sim *s, size_t k, double *col) {
     else
       joint_force(s, p, 0.0, col);
     c = l->parent;
+  }
+}
+
+/* The root's 6 x 6 block of the mass matrix: at rest with every other dof locked each link moves
+ * rigidly with the root, so the block is the composite rigid-body inertia of the tree at the root,
+ * Ic_p += X^T Ic_c X from the leaves up (Featherstone Table 6.2, CRBA). One pass of 6 transformed
+ * columns per link instead of six full inverse-dynamics passes; the root columns' other rows are
+ * the root rows of the other columns (symmetry). */
+static void root_block(titop_sim *s, double *M) {
+  for (size_t i = 0; i < s->nlink; i++) memcpy(s->links[i].Ic, s->links[i].Isp, sizeof s->links[i].Ic);
+  for (size_t i = s->nlink; i-- > 1;) {
+    sim_link *l = &s->links[i];
+    double *ip = s->links[l->parent].Ic;
+    for (int j = 0; j < 6; j++) {
+      double e[6] = {0}, m[6], f[6];
+      e[j] = 1.0;
+      xmot(l, e, m);
+      mv6(l->Ic, m, f);
+      xfor_add(l, f, ip + 6 * j);
+    }
+  }
+  for (size_t j = 0; j < 6; j++) {
+    for (size_t i = 0; i < 6; i++) M[i + s->n * j] = s->links[0].Ic[i + 6 * j];
+    for (size_t i = 6; i < s->n; i++) M[i + s->n * j] = M[j + s->n * i];
+  }
+}
+
+/* The mass matrix's dof tree (Featherstone 6.5, branch-induced sparsity): lam[k] < k is the dof
+ * before k on its path to the root -- the previous dof of the same link, else the last dof of the
+ * nearest ancestor link that has one (the root's 6 speeds in a chain) -- SIZE_MAX for dof 0. M_ij is
+ * 0 unless i and j lie on one path (a unit acceleration of dof j at rest moves only j's subtree and
+ * its reaction climbs j's ancestors; a link's modes and joint count as one link), so M = L^T L
+ * stays within the pattern. lastd: workspace of nlink entries. Returns -1 when the dofs are not
+ * grouped by link in link order (the builders' invariant the factorisation relies on). */
+int sim__dof_tree(const titop_sim *s, size_t *lam, size_t *lastd) {
+  size_t d = 0;
+  for (size_t k = 0; k < 6; k++) lam[k] = k ? k - 1 : SIZE_MAX;
+  for (size_t i = 0; i < s->nlink; i++) {
+    size_t last = i ? lastd[s->links[i].parent] : 5;
+    for (; d < s->ndof && s->dofs[d].link == i; d++) {
+      lam[6 + d] = last;
+      last = 6 + d;
+    }
+    lastd[i] = last;
+  }
+  return d == s->ndof ? 0 : -1;
+}
+
+/* M = L^T L in place (the lower triangle), along the dof tree: Featherstone Table 6.3 (LTL), no
+ * fill-in; O(n d^2) for depth d instead of n^3 / 3. Returns the first non-positive pivot + 1, 0 when
+ * M is positive definite. */
+static size_t ltl_factor(const titop_sim *s, double *M) {
+  size_t n = s->n;
+  const size_t *lam = s->lam;
+  for (size_t k = n; k-- > 0;) {
+    if (!(M[k + n * k] > 0.0)) return k + 1;
+    double dk = sqrt(M[k + n * k]);
+    M[k + n * k] = dk;
+    for (size_t i = lam[k]; i != SIZE_MAX; i = lam[i]) M[k + n * i] /= dk;
+    for (size_t i = lam[k]; i != SIZE_MAX; i = lam[i])
+      for (size_t j = i; j != SIZE_MAX; j = lam[j]) M[i + n * j] -= M[k + n * i] * M[k + n * j];
+  }
+  return 0;
+}
+
+/* x = (L^T L)^-1 x: L^T by back-substitution, then L forward (Featherstone Table 6.4). */
+static void ltl_solve(const titop_sim *s, const double *L, double *x) {
+  size_t n = s->n;
+  const size_t *lam = s->lam;
+  for (size_t i = n; i-- > 0;) {
+    x[i] /= L[i + n * i];
+    for (size_t j = lam[i]; j != SIZE_MAX; j = lam[j]) x[j] -= L[i + n * j] * x[i];
+  }
+  for (size_t i = 0; i < n; i++) {
+    for (size_t j = lam[i]; j != SIZE_MAX; j = lam[j]) x[i] -= L[i + n * j] * x[j];
+    x[i] /= L[i + n * i];
   }
 }
 
@@ -389,18 +459,17 @@ titop_status sim__deriv(titop_sim *s, double t, const double *x, const double *u
   memset(s->acc, 0, n * sizeof *s->acc);
   rnea(s, vel, s->acc, u, s->tau);
   /* mass matrix, column by column (Featherstone 6.1) */
-  for (size_t k = 0; k < n; k++) mass_column(s, k, s->M + n * k);
+  for (size_t k = 6; k < n; k++) mass_column(s, k, s->M + n * k);
+  root_block(s, s->M);
   for (size_t j = 0; j < n; j++) /* symmetrise: the two triangles agree to round-off */
     for (size_t i = j + 1; i < n; i++) s->M[i + n * j] = 0.5 * (s->M[i + n * j] + s->M[j + n * i]);
-  /* Cholesky (LAPACK dpotrf/dpotrs, the lower triangle) */
-  lapack_int info = LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, s->M, (lapack_int)n);
-  if (info > 0)
+  size_t bad = ltl_factor(s, s->M);
+  if (bad)
     return titop__err_set(TITOP_E_NOTSPD, "titop_sim", "mass matrix not positive definite at t = %.9g (pivot of '%s')", t,
-                          s->xnames[7 + nd + (size_t)info - 1]);
-  if (info < 0) return titop__err_set(TITOP_E_LAPACK, "titop_sim", "dpotrf: argument %d", (int)-info);
+                          s->xnames[7 + nd + bad - 1]);
   applied(s, t, x, u, s->rhs);
   for (size_t i = 0; i < n; i++) s->rhs[i] -= s->tau[i];
-  LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, 1, s->M, (lapack_int)n, s->rhs, (lapack_int)n);
+  ltl_solve(s, s->M, s->rhs);
   /* kinematic equations (S1): r' = A(q) v, q' = q (x) [0; w] / 2, positions' = speeds */
   const double *q = x + 3, *w = vel + 3;
   double a[9];

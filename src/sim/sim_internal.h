@@ -45,6 +45,7 @@ typedef struct sim_link {
   double R[9], pt[3]; /* rotation child -> parent, origin in parent coordinates */
   double A[9], o[3];  /* absolute orientation (link -> inertial), origin (inertial) */
   double V[6], Ac[6], f[6];
+  double Ic[36]; /* composite spatial inertia of its subtree, all joints and modes locked (sim_dyn.c) */
 } sim_link;
 
 typedef enum sim_dkind { SD_ROOT, SD_JOINT, SD_ISO, SD_ROTOR, SD_MODE, SD_SLOSH } sim_dkind;
@@ -230,10 +231,14 @@ struct titop_sim {
   double *M, *rhs, *tau, *acc, *k1, *k2, *k3, *k4, *xt, *y;
   size_t *lend;   /* per link: one past the last index of its subtree (links are in depth-first order) */
   unsigned char *desc; /* workspace: link in the subtree of the current mass-matrix column */
+  size_t *lam;    /* per dof: its parent in the mass matrix's dof tree (sim__dof_tree), SIZE_MAX: none */
   /* histories */
   size_t nsamp, scap;
   double *ht, *hx, *hu, *hy;
   void *cv; /* CVODE state (sim_cvode.c) */
+  /* TITOP_SIM_EXPRK4 (sim_exp.c): L (m x m, m = nx - 7), the 6 ETDRK4 matrices (m x m) and the pose's 6
+   * row blocks (6 x m) for the step xh (0: to compute), the same for a shorter sub-step, workspaces */
+  double *xl, *xe, *xe1, *xw, *xv, xh;
 };
 
 /* sim_model.c */
@@ -246,6 +251,7 @@ void sim__kinematics(titop_sim *s, double t, const double *x);
 void sim__invariants(titop_sim *s, double t, const double *x, double inv[8]);
 void sim__outputs(titop_sim *s, double t, const double *x, double *y);
 void sim__quat_dcm(const double q[4], double a[9]);
+int sim__dof_tree(const titop_sim *s, size_t *lam, size_t *lastd);
 
 /* sim_env.c */
 titop_status sim__env_build(titop_sim *s, const titop_spec *spec);
@@ -308,6 +314,14 @@ void sim__fgs_expose(titop_sim *s);
 /* The FGS sample of sensor se: the exposure mean (yi, the LOS now, before any exposure), bias and
  * NEA (ne: the standard normal deviates of its stream), validity; into held[0..2]. */
 void sim__fgs_sample(titop_sim *s, const sim_sensor *se, const double *yi, const double ne[2], double held[3]);
+/* sim_run.c: the state x (nx) at t is finite, else TITOP_E_NONFINITE naming the state */
+titop_status sim__check_state(const titop_sim *s, const double *x, double t);
+
+/* sim_exp.c: one ETDRK4 step of length h from (t, s->x), commands held; forget L (the next step
+ * linearises again); release the matrices */
+titop_status sim__exp_step(titop_sim *s, double t, double h);
+void sim__exp_reset(titop_sim *s);
+void sim__exp_free(titop_sim *s);
 
 /* sim_cvode.c */
 titop_status sim__cvode_advance(titop_sim *s, double tout, int reinit);
