@@ -17,6 +17,7 @@
  *   titop_mission_new(spec, sc, n, names, values, &M), titop_mission_free(M)   the mission runner
  *   titop_mission_set_controller(M, path, args)      a user controller library for every phase
  *   titop_mission_set_seed(M, seed)                  the noise seed
+ *   titop_mission_set_method(M, method, step)        the integrator (RK4, EXPRK4, CVODE) and its grid
  *   titop_mission_set_progress(M, fn, user)          progress reports during the run
  *   titop_mission_run(M)                             the whole timeline, then the requirements
  *   titop_mission_sim(M)                             the simulation (its histories)
@@ -153,6 +154,12 @@ TITOP_API void titop_mission_free(titop_mission *m);
  * Returns:   TITOP_OK; the errors of titop_sim_plugin_new; TITOP_E_MISUSE (after a run).
  * Verified:  tests/cli/test_cli_mission.py (examples/c/mission_controller.c). */
 TITOP_API titop_status titop_mission_set_controller(titop_mission *m, const char *path, const char *args);
+
+/* titop_mission_set_method -- the simulator's integrator and time grid (titop_sim_set_method; the
+ *            controller period must stay a whole number of steps).
+ * Returns:   TITOP_OK; the errors of titop_sim_set_method and titop_sim_set_controller; TITOP_E_MISUSE
+ *            (after a run). Verified: tests/cli/test_cli_mission.py (--method exprk4). */
+TITOP_API titop_status titop_mission_set_method(titop_mission *m, titop_sim_method method, double step);
 
 /* A progress report: the mission time reached and the timeline's length (s). */
 typedef void (*titop_mission_progress_fn)(void *user, double t, double duration);

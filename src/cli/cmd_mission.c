@@ -28,7 +28,7 @@
 #define PROGRESS_WALL 0.25 /* s of wall-clock time between two progress lines */
 #define RAD2AS 206264.80624709636 /* arcsec per rad: the report's unit */
 
-enum { OPT_SCENARIO = 1300, OPT_CONTROLLER, OPT_CONTROLLER_ARGS, OPT_NOREPORT, OPT_MARGINS };
+enum { OPT_SCENARIO = 1300, OPT_CONTROLLER, OPT_CONTROLLER_ARGS, OPT_NOREPORT, OPT_MARGINS, OPT_METHOD, OPT_STEP };
 #define DEFAULT_MARGIN_SAMPLES 20 /* sampled spacecraft for the margins, besides the nominal */
 #define MARGIN_SEED 1             /* their seed (titop_lft_sample) */
 
@@ -39,6 +39,9 @@ typedef struct mission_args {
   double *vals;
   int have_seed, quiet, noreport;
   long margins;
+  int have_method;
+  titop_sim_method method;
+  double step;
   unsigned long long seed;
 } mission_args;
 
@@ -73,6 +76,8 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
                                        {"controller-args", required_argument, NULL, OPT_CONTROLLER_ARGS},
                                        {"no-report", no_argument, NULL, OPT_NOREPORT},
                                        {"margins", required_argument, NULL, OPT_MARGINS},
+                                       {"method", required_argument, NULL, OPT_METHOD},
+                                       {"step", required_argument, NULL, OPT_STEP},
                                        {"quiet", no_argument, NULL, OPT_QUIET},
                                        {NULL, 0, NULL, 0}};
   int c;
@@ -87,6 +92,18 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
       case OPT_CONTROLLER: a->controller = optarg; break;
       case OPT_CONTROLLER_ARGS: a->ctl_args = optarg; break;
       case OPT_NOREPORT: a->noreport = 1; break;
+      case OPT_METHOD:
+        a->have_method = 1;
+        if (strcmp(optarg, "rk4") == 0) a->method = TITOP_SIM_RK4;
+        else if (strcmp(optarg, "exprk4") == 0) a->method = TITOP_SIM_EXPRK4;
+        else if (strcmp(optarg, "cvode") == 0) a->method = TITOP_SIM_CVODE;
+        else return cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
+        break;
+      case OPT_STEP:
+        a->step = strtod(optarg, &end);
+        if (!end || end == optarg || *end || !(a->step > 0.0) || !isfinite(a->step))
+          return cli_usage(v, "--step %s: expected a number > 0", optarg);
+        break;
       case OPT_MARGINS:
         a->margins = strtol(optarg, &end, 10);
         if (!end || end == optarg || *end || a->margins < -1)
@@ -316,6 +333,13 @@ int cmd_mission(int argc, char **argv) {
   if (rc == CLI_OK && st > 0) fprintf(stderr, "titop mission: warning: %s\n", titop_errmsg());
   if (rc == CLI_OK && a.controller && (st = titop_mission_set_controller(m, a.controller, a.ctl_args)) < 0)
     rc = cli_fail("mission", st);
+  if (rc == CLI_OK && (a.have_method || a.step > 0.0)) {
+    titop_sim_method meth;
+    double step;
+    titop_sim_get_method(titop_mission_sim(m), &meth, &step, NULL, NULL);
+    if ((st = titop_mission_set_method(m, a.have_method ? a.method : meth, a.step > 0.0 ? a.step : step)) < 0)
+      rc = cli_fail("mission", st);
+  }
   if (rc == CLI_OK && a.have_seed && (st = titop_mission_set_seed(m, (uint64_t)a.seed)) < 0)
     rc = cli_fail("mission", st);
   if (rc == CLI_OK && mkdir(a.out, 0777) != 0 && errno != EEXIST) {

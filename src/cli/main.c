@@ -126,6 +126,7 @@ static const cli_verb verbs[] = {
     {"mission", cmd_mission, "fly a scenario's timeline and write its pointing report",
      "usage: titop mission SPEC --scenario FILE [--set NAME=VALUE ...] [--seed S]\n"
      "                     [--controller lib.so [--controller-args STR]] [--margins N] [--no-report]\n"
+     "                     [--method rk4|exprk4|cvode] [--step DT]\n"
      "                     [--quiet] -o DIR\n"
      "  Fly the scenario (docs/mission.md): slew, coarse and fine pointing on the nonlinear simulator\n"
      "  with the baseline laws of the spec's simulation.controllers, or a user controller library\n"
@@ -135,7 +136,9 @@ static const cli_verb verbs[] = {
      "  los.*, att_meas.*, los_meas.*, mission.*), results.json (phases, compliance table, science\n"
      "  time) and, unless --no-report, report.md, index.html and PNG plots drawn by\n"
      "  scripts/mission_report.py (python3-matplotlib). --margins N: the baseline laws' disk margins\n"
-     "  on the LFT at the nominal and N sampled spacecraft (default 20; -1: none).\n"
+     "  on the LFT at the nominal and N sampled spacecraft (default 20; -1: none). --method, --step:\n"
+     "  the simulator's integrator and grid (default the spec's; exprk4 takes steps far beyond RK4's\n"
+     "  stability limit, docs/simulator.md (S7b)).\n"
      "  Exit 0 when the mission ran (whether or not\n"
      "  the requirements pass: see results.json all_pass), 1 when it failed (what it recorded is written).\n"},
     {"metrics", cmd_metrics, "ESA pointing error indices of recorded time histories",

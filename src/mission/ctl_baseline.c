@@ -14,7 +14,10 @@
  *   command            T = T_fb,f + J a_ref + w x (J w + h_w)  (feed-forward, gyroscopic terms)
  *   allocation         wheels: tau = -A^+ T - k_n I_w (n . (Omega - Omega_0)) n, scaled into the
  *                      torque limits; thrusters: f >= 0 minimising |B_T f - T|^2 + (w_F |B_F f|)^2
- *                      (NNLS: couples, no net force); FSM: an integrator on the measured LOS.
+ *                      (NNLS: couples, no net force), each thrust through an impulse modulator
+ *                      (a pulse when the impulse asked for since the last one reaches the impulse
+ *                      bit, so small torques are delivered on average instead of lost) [ctl-mod];
+ *                      FSM: an integrator on the measured LOS.
  * The laws see exactly what a user controller sees: the named outputs of the mission (sensors,
  * the reference channels mission.*) and write named commands. */
 #include <math.h>
@@ -76,7 +79,15 @@ static titop_status thrusters(ctl_baseline *c, const double T[3], double *u) {
     for (int r = 0; r < 6; r++) A[r + 6 * j] = d->tB[r + 6 * j] * (r < 3 ? 1.0 : FORCE_WEIGHT);
   titop_status st = ctl__nnls(6, d->nt, A, b, f, c->work, c->iwork);
   if (st < 0) return st;
-  for (size_t j = 0; j < d->nt; j++) u[d->tu[j]] = d->tmax[j] > 0.0 ? fmin(f[j], d->tmax[j]) : f[j];
+  for (size_t j = 0; j < d->nt; j++) {
+    double fj = d->tmax[j] > 0.0 ? fmin(f[j], d->tmax[j]) : f[j];
+    if (d->tmib[j] > 0.0) { /* [ctl-mod]: pulses of at least the impulse bit, the deficit carried over */
+      double ts = c->law[c->cur].ts, acc = c->thr_acc[j] + fj * ts;
+      fj = acc >= d->tmib[j] ? fmin(d->tmax[j], acc / ts) : 0.0;
+      c->thr_acc[j] = acc - fj * ts;
+    }
+    u[d->tu[j]] = fj;
+  }
   return TITOP_OK;
 }
 

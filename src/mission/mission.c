@@ -176,7 +176,12 @@ static titop_status limits(titop_mission *m, const titop_spec *spec) {
     const cJSON *b = named(spec__field(spec->root, "thrusters"), m->inames[d->tu[j]]);
     spec__path_init(&p, "thrusters");
     spec__path_key(&p, m->inames[d->tu[j]]);
-    if (b && (st = spec__num_field(spec, b, "thrust_max", 0.0, &p, &d->tmax[j])) < 0) return st;
+    double mib = 0.0, ton = 0.0;
+    if (b && ((st = spec__num_field(spec, b, "thrust_max", 0.0, &p, &d->tmax[j])) < 0 ||
+              (st = spec__num_field(spec, b, "min_impulse_bit", 0.0, &p, &mib)) < 0 ||
+              (st = spec__num_field(spec, b, "min_on_time", 0.0, &p, &ton)) < 0))
+      return st;
+    d->tmib[j] = d->tmax[j] > 0.0 ? fmax(mib, d->tmax[j] * ton) : 0.0;
   }
   return TITOP_OK;
 }
@@ -427,6 +432,26 @@ titop_status titop_mission_set_progress(titop_mission *m, titop_mission_progress
   if (!m) TITOP_FAIL(TITOP_E_NULL, "m is NULL");
   m->progress = fn;
   m->progress_user = user;
+  return TITOP_OK;
+}
+
+titop_status titop_mission_set_method(titop_mission *m, titop_sim_method method, double step) {
+  TITOP_ENTER();
+  if (!m) TITOP_FAIL(TITOP_E_NULL, "m is NULL");
+  if (m->ran) TITOP_FAIL(TITOP_E_MISUSE, "the mission has run");
+  double old;
+  titop_sim_method om;
+  titop_status st = titop_sim_get_method(m->sim, &om, &old, NULL, NULL);
+  if (st >= 0) st = titop_sim_set_method(m->sim, method, step, 1e-8, 1e-10);
+  if (st >= 0) st = titop_sim_set_controller(m->sim, on_control, m, 1.0 / m->ts);
+  if (st >= 0) st = titop_sim_set_record_interval(m->sim, m->ts);
+  if (st < 0) { /* back to the previous grid, the error kept */
+    titop_sim_set_method(m->sim, om, old, 1e-8, 1e-10);
+    titop_sim_set_controller(m->sim, on_control, m, 1.0 / m->ts);
+    titop_sim_set_record_interval(m->sim, m->ts);
+    return st;
+  }
+  m->step = step;
   return TITOP_OK;
 }
 

@@ -56,6 +56,8 @@ typedef struct ctl_design {
   double tB[6 * CTL_MAXTHR];
   size_t tu[CTL_MAXTHR];
   double tmax[CTL_MAXTHR];
+  double tmib[CTL_MAXTHR];      /* the smallest impulse a pulse delivers: max(min_impulse_bit,
+                                   thrust_max min_on_time), N s (0: not modulated) */
   size_t nf;                    /* FSM tip/tilt inputs (0 or 2) and the LOS gain d(LOS)/d(fsm) */
   size_t fu[2];
   double Gfsm[4];
@@ -88,6 +90,7 @@ typedef struct ctl_baseline {
   double qest[4];               /* attitude estimate (body -> inertial) */
   double integ[3], tfb[3];      /* error integral; the filtered feedback torque (hand-over) */
   double fsm[2];                /* the FSM command */
+  double thr_acc[CTL_MAXTHR];   /* impulse asked for and not yet delivered, N s (the modulator) */
   double work[(CTL_MAXTHR + 2) * 6 + CTL_MAXTHR * (CTL_MAXTHR + 3)];
   size_t iwork[CTL_MAXTHR];
 } ctl_baseline;

@@ -27,6 +27,14 @@
 #include "titop/channels.h"
 #include "titop/spec.h"
 
+/* Algorithmic constants: the frequency grid of the disk margins (refined between points by
+ * titop_margins_disk). It starts above 0: the free-floating model keeps quasi-static motions the
+ * attitude loop does not act on (an array turning freely about its drive), whose closed-loop
+ * poles sit at 0 and make S(0) singular. */
+#define NGRID 600
+#define GRID_LO 1e-4 /* rad/s */
+#define GRID_HI 1e4  /* rad/s */
+
 /* A SISO section in state space (at most 2 states). */
 typedef struct sec {
   size_t n;
@@ -161,6 +169,8 @@ titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spe
   double *vals = NULL;
   const ctl_design *d = mission__design_of(m);
   size_t nph = titop_scenario_nphases(mission__scenario_of(m)), cnt = 0;
+  double grid[NGRID];
+  for (size_t i = 0; i < NGRID; i++) grid[i] = GRID_LO * pow(GRID_HI / GRID_LO, (double)i / (NGRID - 1));
   *nout = 0;
   TITOP_TRY(titop_spec_build(spec, NULL, &full, NULL));
   TITOP_TRY(titop__calloc(titop_lft_nblocks(full) + 1, sizeof *vals, &vals));
@@ -202,12 +212,14 @@ titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spe
         st = titop_lft_eval_values(pl, vals, &P);
       }
       if (st < 0) goto done;
-      /* the wheel speeds' null space, translations, drift-free coordinates: not in the loop */
+      /* the wheel speeds' null space, translations, the wheels' angles: not in the loop (relative
+       * tolerance 1e-6: below it the free-floating SPCM keeps modes at |s| < 1e-12 that the
+       * stability test of titop_margins_disk calls unstable) */
       titop_ss *Pm = NULL;
-      TITOP_TRY(titop_ss_minreal(P, 0.0, &Pm, NULL));
+      TITOP_TRY(titop_ss_minreal(P, 1e-6, &Pm, NULL));
       titop_ss_free(P);
       P = Pm;
-      st = titop_margins_disk(P, K, TITOP_LOOP_INPUT, 0.0, 0, NULL, loops, &multi, NULL, NULL);
+      st = titop_margins_disk(P, K, TITOP_LOOP_INPUT, 0.0, NGRID, grid, loops, &multi, NULL, NULL);
       titop_ss_free(P);
       P = NULL;
       if (cnt < cap) {
