@@ -34,7 +34,7 @@ enum { PLOT_NO_MATPLOTLIB = 3 };  /* exit status of the scripts when matplotlib 
 static char *dup_str(const char *s);
 static int afile_fail(const char *verb, cli_afile *af, const char *what, int err);
 static const char *find_script(const char *name, const char *env, char *buf, size_t n);
-static int run_python(const char *verb, const char *what, char **argv);
+static int run_python(const char *verb, const char *what, const char *kind, const char *env, char **argv);
 
 /* ---- helpers ------------------------------------------------------------- */
 
@@ -153,11 +153,12 @@ void cli_afile_abort(cli_afile *af) {
 
 /* ---- plots (scripts/plot_sigma.py) ---------------------------------------- */
 
-/* Run /usr/bin/python3 with argv (argv[1] the script); what: the option or step for messages. */
-static int run_python(const char *verb, const char *what, char **argv) {
+/* Run /usr/bin/python3 with argv (argv[1] the script); what: the option or step for messages;
+ * kind and env: the script's role and the variable that overrides it (messages). */
+static int run_python(const char *verb, const char *what, const char *kind, const char *env, char **argv) {
   const char *script = argv[1];
   if (access(script, R_OK) != 0) {
-    fprintf(stderr, "titop %s: %s: the script %s is missing\n", verb, what, script);
+    fprintf(stderr, "titop %s: %s: the %s script %s is missing (set %s)\n", verb, what, kind, script, env);
     return CLI_BAD_INPUT;
   }
   fflush(stdout);
@@ -194,12 +195,12 @@ int cli_plot(const char *verb, const char *csv, const char *png, const char *tit
   char *argv[] = {(char *)PYTHON, (char *)script,     (char *)csv,           (char *)png,
                   "--title",      (char *)title,      "--ylabel",            (char *)ylabel,
                   xlog ? "--xlog" : "--xlin",         db ? "--db" : "--lin", NULL};
-  return run_python(verb, "--png", argv);
+  return run_python(verb, "--png", "plotting", "TITOP_PLOT_SCRIPT", argv);
 }
 
 int cli_report(const char *verb, const char *dir) {
   char buf[PATH_MAX];
   const char *script = find_script("mission_report.py", "TITOP_REPORT_SCRIPT", buf, sizeof buf);
   char *argv[] = {(char *)PYTHON, (char *)script, (char *)dir, NULL};
-  return run_python(verb, "report", argv);
+  return run_python(verb, "report", "report", "TITOP_REPORT_SCRIPT", argv);
 }
