@@ -197,6 +197,17 @@ TITOP_API titop_status titop_sim_outputs(titop_sim *sim, double t, const double 
  * Verified:  tests/sim/test_sim_conservation.c. */
 TITOP_API titop_status titop_sim_invariants(titop_sim *sim, double t, const double *x, double inv[8]);
 
+/* titop_sim_set_pointing -- the attitude the line of sight is measured against.
+ * Purpose:   the LOS outputs (docs/simulator.md section 11) are the boresight of each telescope
+ *            frame T relative to T's orientation when the root has the attitude q (root ->
+ *            inertial): A0 = A(q) A0_rest. Default q = [1 0 0 0] (the rest attitude). A mission sets
+ *            its target attitude (docs/mission.md section 5).
+ * Arguments: q [in] 4, scalar first, normalised here.
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_NONFINITE; TITOP_E_ARG (zero quaternion).
+ * Cost:      O(number of telescopes).
+ * Verified:  tests/sim/test_sim_optics.c (a rigid rotation by the pointing attitude gives LOS 0). */
+TITOP_API titop_status titop_sim_set_pointing(titop_sim *sim, const double q[4]);
+
 /* titop_sim_mass_properties -- the spacecraft's composite mass properties at the current state.
  * Purpose:   m = sum m_i, the centre of mass G and the inertia J_G = sum (J_i + m_i [d_i x]^T [d_i x])
  *            about it, in the root frame (G from the root's origin P): what an attitude controller is

@@ -46,7 +46,7 @@ struct titop_mission {
   ctl_baseline base;
   unsigned char *acts;     /* nph x nu: command k is an actuator of phase p */
   unsigned char *used;     /* nu: an actuator of some phase */
-  double axis[3], angle, omega, q0[4];
+  double axis[3], angle, omega, q0[4], qt[4]; /* the slew, the initial and the target attitudes */
   size_t yq_true, ylos_true;   /* truth outputs: the root's quaternion, LOS.thx (SIZE_MAX: none) */
   size_t yq_meas, ylos_meas, ylos_valid; /* the measured errors' sensors */
   double qmount_meas[4];
@@ -136,6 +136,11 @@ static titop_status on_control(void *user, double t, size_t ny, const double *y,
                                los_ok ? ch + TITOP_MISSION_MLOS : NULL, &ph, NULL);
   if (st < 0) return st;
   ch[TITOP_MISSION_PHASE] = (double)ph;
+  if (m->laws[ph].ylos != SIZE_MAX) { /* a phase on a LOS sensor points at its star: the target itself */
+    memcpy(ch + TITOP_MISSION_QREF, m->qt, sizeof m->qt);
+    for (int a = 0; a < 3; a++) ch[TITOP_MISSION_WREF + a] = ch[TITOP_MISSION_AREF + a] = 0.0;
+    qerr(ch + TITOP_MISSION_QREF, y + m->yq_true, ch + TITOP_MISSION_ATT);
+  }
   if (m->plugin) {
     st = titop__plugin_call(m->plugin, t, m->yext, u);
   } else {
@@ -340,12 +345,15 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
     st = titop_sim_get_state(m->sim, m->nx, x);
     memcpy(m->q0, x + 3, sizeof m->q0);
     free(x);
+    double h = 0.5 * m->angle, dq[4] = {cos(h), sin(h) * m->axis[0], sin(h) * m->axis[1], sin(h) * m->axis[2]};
+    qmul(m->q0, dq, m->qt);
     if (st < 0) goto done;
     const char *s0 = titop_sim_get_name(m->sim, TITOP_CHAN_STATE, 0); /* "<root>.x" */
     char buf[TITOP_CHANNEL_NAME_MAX];
     snprintf(buf, sizeof buf, "%.*s.q0", (int)(strlen(s0) - 2), s0);
     TITOP_TRY(titop_sim_find(m->sim, TITOP_CHAN_OUTPUT, buf, &m->yq_true));
     if (titop_sim_find(m->sim, TITOP_CHAN_OUTPUT, "LOS.thx", &m->ylos_true) < 0) m->ylos_true = SIZE_MAX;
+    TITOP_TRY(titop_sim_set_pointing(m->sim, m->qt)); /* the LOS and the FGS against the target */
   }
   /* the design */
   TITOP_TRY(titop__calloc(m->nu + 1, sizeof *is_thr, &is_thr));

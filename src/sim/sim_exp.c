@@ -34,6 +34,7 @@
 #define TAYLOR_NORM 0.5
 #define TAYLOR_TERMS 15
 #define SUB_TOL 1e-9
+#define EXP_RELIN 20.0 /* s of simulated time between two linearisations (L) */
 
 /* The stored matrices of one step h, each m x m (sim_internal.h xe), then the pose's row blocks,
  * each 6 x m (ld 6): the root speeds' rows (y index nd..nd+5) of the phi_{k+1} matrices that carry
@@ -154,6 +155,7 @@ static titop_status setup(titop_sim *s) {
   titop_ss_free(g);
   etd_matrices(s, s->step, s->xe);
   s->xh = s->step;
+  s->xt0 = s->t;
   return TITOP_OK;
 }
 
@@ -212,7 +214,9 @@ static void pose_rows(const titop_sim *s, const double c[42], const double *e, i
 
 titop_status sim__exp_step(titop_sim *s, double t, double h) {
   titop_status st;
-  if (s->xh != s->step && (st = setup(s)) < 0) return st;
+  /* L again every EXP_RELIN s: the configuration drifts (the arrays turn, the wheels change speed,
+   * the attitude slews), and the remainder f - L x treated explicitly must stay non-stiff */
+  if ((s->xh != s->step || t - s->xt0 >= EXP_RELIN) && (st = setup(s)) < 0) return st;
   size_t nx = s->nx, m = nx - 7, mm2 = m * m;
   const double *e = s->xe;
   if (fabs(h - s->step) > SUB_TOL * s->step) { /* a sub-step ended by a thruster's valve edge (sim_thr.c) */

@@ -161,7 +161,8 @@ typedef struct sim_optics {
   double rot[9 * TITOP_OPTICS_NELEM]; /* port frame -> T at the nominal geometry (spec_optics) */
   double cpt[3 * TITOP_OPTICS_NELEM]; /* the port's point in T */
   double K[60], G[4];         /* LOS per port motion (2 x 6 nport) and per FSM angle (2 x 2) */
-  double A0[9];               /* the pointing reference: T -> inertial at rest, root quaternion 1 */
+  double A0[9];               /* the pointing reference: T -> inertial (titop_sim_set_pointing) */
+  double A0r[9];              /* T -> root at rest (the reference with the root at the identity) */
   size_t in0, y0;             /* the inputs <name>.fsm_tip, fsm_tilt; the outputs <name>.thx, thy */
   size_t x0;                  /* the FSM states [tip tilt dtip dtilt] (SIZE_MAX: a static FSM) */
   double wn, zeta, range[2];  /* FSM natural frequency (rad/s), damping, angle limits (rad) */
@@ -237,8 +238,9 @@ struct titop_sim {
   double *ht, *hx, *hu, *hy;
   void *cv; /* CVODE state (sim_cvode.c) */
   /* TITOP_SIM_EXPRK4 (sim_exp.c): L (m x m, m = nx - 7), the 6 ETDRK4 matrices (m x m) and the pose's 6
-   * row blocks (6 x m) for the step xh (0: to compute), the same for a shorter sub-step, workspaces */
-  double *xl, *xe, *xe1, *xw, *xv, xh;
+   * row blocks (6 x m) for the step xh (0: to compute), the same for a shorter sub-step, workspaces;
+   * xt0 the time L was taken at */
+  double *xl, *xe, *xe1, *xw, *xv, xh, xt0;
 };
 
 /* sim_model.c */

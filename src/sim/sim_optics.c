@@ -212,8 +212,27 @@ void sim__optics_reference(titop_sim *s) {
     sim_optics *o = &s->opt[k];
     double af[9], pf[3];
     port_pose(s, o, o->frame, s->x, af, pf);
-    mmt3(af, o->rot + 9 * o->frame, o->A0);
+    mmt3(af, o->rot + 9 * o->frame, o->A0r);
+    memcpy(o->A0, o->A0r, sizeof o->A0);
   }
+}
+
+titop_status titop_sim_set_pointing(titop_sim *s, const double q[4]) {
+  TITOP_ENTER();
+  if (!s || !q) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", s ? "q" : "sim");
+  for (int i = 0; i < 4; i++)
+    if (!isfinite(q[i])) TITOP_FAIL(TITOP_E_NONFINITE, "q[%d] = %g", i, q[i]);
+  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), qn[4], R[9];
+  if (!(n > 0.0)) TITOP_FAIL(TITOP_E_ARG, "q is the zero quaternion");
+  for (int i = 0; i < 4; i++) qn[i] = q[i] / n;
+  sim__quat_dcm(qn, R);
+  for (size_t k = 0; k < s->nopt; k++) { /* A0 = A(q) A0r: the telescope frame of the root at q */
+    sim_optics *o = &s->opt[k];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++)
+        o->A0[a + 3 * b] = R[a] * o->A0r[3 * b] + R[a + 3] * o->A0r[1 + 3 * b] + R[a + 6] * o->A0r[2 + 3 * b];
+  }
+  return TITOP_OK;
 }
 
 void sim__optics_eval(titop_sim *s, double t, const double *x, const double *u, double *th) {

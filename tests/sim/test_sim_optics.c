@@ -140,6 +140,37 @@ static void test_large_angles(void **state) {
   titop_sim_free(s);
 }
 
+/* titop_sim_set_pointing: with the pointing attitude p = Rx(a) Ry(b), the root at p (x) Rx(c) Ry(d)
+ * reads LOS (c, d) (the closed form above, relative to the new reference); at p itself, 0. */
+static void test_pointing(void **state) {
+  (void)state;
+  titop_sim *s = make("", "");
+  size_t ny, ix = idx(s, TITOP_CHAN_OUTPUT, "LOS.thx"), iy = idx(s, TITOP_CHAN_OUTPUT, "LOS.thy");
+  titop_sim_dims(s, NULL, NULL, &ny);
+  double *y = calloc(ny, sizeof *y), p[4], qa[4], qb[4], q[4], r0[3] = {0, 0, 0}, err = 0.0;
+  qaxis(0, 0.2618, qa);
+  qaxis(1, -0.1, qb);
+  qmul(qa, qb, p);
+  assert_int_equal(titop_sim_set_pointing(s, p), TITOP_OK);
+  static const double c[4] = {0.0, 1e-6, -3e-4, 0.2}, dd[4] = {0.0, -2e-6, 5e-4, -0.1};
+  for (int k = 0; k < 4; k++) {
+    double e[4];
+    qaxis(0, c[k], qa);
+    qaxis(1, dd[k], qb);
+    qmul(qa, qb, e);
+    qmul(p, e, q);
+    outputs_at(s, q, r0, y);
+    err = fmax(err, fmax(fabs(y[ix] - c[k]), fabs(y[iy] - dd[k])));
+  }
+  print_message("pointing reference Rx(15 deg) Ry(-5.7 deg): max |LOS - closed form| = %.2e rad\n", err);
+  assert_true(err < 1e-13);
+  double z[4] = {0, 0, 0, 0};
+  assert_int_equal(titop_sim_set_pointing(s, z), TITOP_E_ARG);
+  assert_int_equal(titop_sim_set_pointing(NULL, p), TITOP_E_NULL);
+  free(y);
+  titop_sim_free(s);
+}
+
 /* The paraxial FSM gain of the telescope: 2 L / F and sqrt(2) L / F. */
 static void fsm_gain(double *tip, double *tilt) {
   double f1 = 5.52 / 2, f2 = 0.679 / 2, d = 2.4530355, F = f1 * f2 / (f2 - f1 + d), L = 0.75 - 0.375;
@@ -419,7 +450,7 @@ static void test_errors(void **state) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_large_angles),  cmocka_unit_test(test_static_fsm), cmocka_unit_test(test_fsm_step),
+      cmocka_unit_test(test_large_angles),  cmocka_unit_test(test_pointing),    cmocka_unit_test(test_static_fsm), cmocka_unit_test(test_fsm_step),
       cmocka_unit_test(test_fsm_saturation), cmocka_unit_test(test_fgs_exposure), cmocka_unit_test(test_fgs_noise),
       cmocka_unit_test(test_fgs_field),     cmocka_unit_test(test_errors),
   };
