@@ -120,6 +120,8 @@ typedef struct titop_mission_design {
   double thr_torque[3 * TITOP_MISSION_MAXTHR], thr_force[3 * TITOP_MISSION_MAXTHR];
   int has_los;             /* d(LOS)/d(theta) of a rigid rotation, 2 x 3 column-major */
   double los_gain[6];
+  int has_fsm;             /* d(LOS)/d(FSM tip, tilt), 2 x 2 column-major */
+  double fsm_gain[4];
 } titop_mission_design;
 
 /* titop_mission_new -- the scenario's mission on the spacecraft of spec at parameter values.

@@ -17,6 +17,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "titop/mission.h"
 
 /* Algorithmic constants */
 #define DEFAULT_DURATION 10.0 /* s, when neither --duration nor the spec's simulation.duration */
@@ -35,7 +36,8 @@ enum {
   OPT_RTOL,
   OPT_ATOL,
   OPT_IDEAL,
-  OPT_EFFECTS
+  OPT_EFFECTS,
+  OPT_SCENARIO
 };
 
 /* NAME=VALUE pairs of --set, --input, --state (pointing into argv). */
@@ -46,7 +48,7 @@ typedef struct kv_list {
 } kv_list;
 
 typedef struct sim_args {
-  const char *spec, *out, *csv, *controller, *ctl_args;
+  const char *spec, *out, *csv, *controller, *ctl_args, *scenario;
   kv_list set, input, state;
   double duration, step, record, rtol, atol;
   int have_duration, have_seed, quiet, ideal, effects;
@@ -202,6 +204,7 @@ static int parse(int argc, char **argv, const cli_verb *v, int lin, sim_args *a)
                                        {"quiet", no_argument, NULL, OPT_QUIET},
                                        {"ideal", no_argument, NULL, OPT_IDEAL},
                                        {"with-effects", no_argument, NULL, OPT_EFFECTS},
+                                       {"scenario", required_argument, NULL, OPT_SCENARIO},
                                        {NULL, 0, NULL, 0}};
   int c, rc = CLI_OK;
   optind = 1;
@@ -221,6 +224,7 @@ static int parse(int argc, char **argv, const cli_verb *v, int lin, sim_args *a)
       case OPT_STATE: rc = kv_add(&a->state, optarg, "--state", v); break;
       case OPT_CONTROLLER: a->controller = optarg; break;
       case OPT_CONTROLLER_ARGS: a->ctl_args = optarg; break;
+      case OPT_SCENARIO: a->scenario = optarg; break;
       case OPT_QUIET: a->quiet = 1; break;
       case OPT_IDEAL: a->ideal = 1; break;
       case OPT_EFFECTS: a->effects = 1; break;
@@ -253,6 +257,8 @@ static int parse(int argc, char **argv, const cli_verb *v, int lin, sim_args *a)
   if (optind != argc - 1) return cli_usage(v, optind >= argc ? "expected a SPEC" : "expected one SPEC, got more");
   a->spec = argv[optind];
   if (!lin && !a->out && !a->csv) return cli_usage(v, "-o run.mat or --csv DIR is required");
+  if (a->scenario && (a->have_duration || a->input.n || a->state.n || a->ideal || a->record > 0.0))
+    return cli_usage(v, "--scenario flies the scenario's timeline: no --duration, --input, --state, --ideal or --record");
   if (lin && !a->out) return cli_usage(v, "-o lin.mat is required");
   return CLI_OK;
 }
@@ -311,6 +317,40 @@ static int make_sim(const char *verb, const sim_args *a, titop_spec **spec, tito
   return CLI_OK;
 }
 
+/* ---- titop sim --scenario: the scenario's timeline with its controllers (titop/mission.h) ---- */
+
+static int sim_scenario(sim_args *a) {
+  titop_spec *spec = NULL;
+  titop_scenario *sc = NULL;
+  titop_mission *m = NULL;
+  titop_status st;
+  int rc = CLI_OK;
+  char status[1024] = "ok";
+  if ((st = titop_scenario_read_file(a->scenario, &sc)) < 0 || (st = titop_spec_read_file(a->spec, &spec)) < 0 ||
+      (st = titop_mission_new(spec, sc, a->set.n, (const char *const *)a->set.names, a->set.vals, &m)) < 0 ||
+      (a->controller && (st = titop_mission_set_controller(m, a->controller, a->ctl_args)) < 0) ||
+      (a->have_seed && (st = titop_mission_set_seed(m, (uint64_t)a->seed)) < 0) ||
+      ((a->step > 0.0 || a->method != TITOP_SIM_RK4) &&
+       (st = titop_mission_set_method(m, a->method, a->step > 0.0 ? a->step : 5e-3)) < 0))
+    rc = cli_fail("sim", st);
+  if (rc == CLI_OK) {
+    titop_sim_get_method(titop_mission_sim(m), NULL, &a->step, NULL, NULL);
+    a->duration = titop_scenario_duration(sc);
+    if (!a->quiet) fprintf(stderr, "titop sim: %s: the timeline of %s (%g s)\n", a->spec, a->scenario, a->duration);
+    if ((st = titop_mission_run(m)) < 0) {
+      snprintf(status, sizeof status, "%s (%s)", titop_errmsg(), titop_status_name(st));
+      rc = cli_fail("sim", st);
+    }
+    int wrc = a->out ? write_mat(a, titop_mission_sim(m), status, spec) : CLI_OK;
+    if (wrc == CLI_OK && a->csv) wrc = write_csv(a, titop_mission_sim(m));
+    if (rc == CLI_OK) rc = wrc;
+  }
+  titop_mission_free(m);
+  titop_scenario_free(sc);
+  titop_spec_free(spec);
+  return rc;
+}
+
 /* ---- titop sim -------------------------------------------------------------------------- */
 
 int cmd_sim(int argc, char **argv) {
@@ -325,6 +365,11 @@ int cmd_sim(int argc, char **argv) {
     return cli_fail("sim", TITOP_E_NOMEM);
   }
   rc = parse(argc, argv, v, 0, &a);
+  if (rc == CLI_OK && a.scenario) {
+    rc = sim_scenario(&a);
+    args_free(&a);
+    return rc;
+  }
   if (rc == CLI_OK) rc = make_sim("sim", &a, &spec, &sim);
   titop_status st = TITOP_OK;
   if (rc == CLI_OK && a.step == 0.0) titop_sim_get_method(sim, NULL, &a.step, NULL, NULL); /* the spec's grid */

@@ -99,6 +99,8 @@ static const cli_verb verbs[] = {
      "                 [--step DT] [--rtol R --atol A] [--record DT] [--input NAME=VALUE ...]\n"
      "                 [--state NAME=VALUE ...] [--controller lib.so [--controller-args STR]]\n"
      "                 [--ideal] [-o run.mat] [--csv DIR] [--quiet]\n"
+     "       titop sim SPEC --scenario FILE [--set ...] [--seed S] [--method M --step DT]\n"
+     "                 [--controller lib.so] -o run.mat [--csv DIR]\n"
      "  Simulate the spacecraft of SPEC (docs/simulator.md) at the --set parameter values (the\n"
      "  others nominal) from rest for T s (default 10): states, sensor and truth outputs and the\n"
      "  commands, every --record DT s (default every step; with CVODE every controller period).\n"
@@ -113,7 +115,10 @@ static const cli_verb verbs[] = {
      "  -o run.mat: t (ns x 1), x, y, u (ns x channels), state_names, output_names,\n"
      "  input_names (comma-separated), settings [T DT record seed], method, status.\n"
      "  --csv DIR: states.csv, outputs.csv, inputs.csv (header t,<names>). Progress on stderr.\n"
-     "  A run that fails part-way writes what it recorded (status names the error) and exits 1.\n"},
+     "  A run that fails part-way writes what it recorded (status names the error) and exits 1.\n"
+     "  --scenario FILE: fly the scenario's timeline (docs/mission.md) with the spec's controllers\n"
+     "  (or --controller) and write its histories, recorded every controller period; the\n"
+     "  compliance report is `titop mission`'s.\n"},
     {"linearize", cmd_linearize, "the simulator's numerical Jacobian about rest (A B C D)",
      "usage: titop linearize SPEC [--set NAME=VALUE ...] [--input NAME=VALUE ...] [--state NAME=VALUE ...]\n"
      "                       [--with-effects] -o lin.mat\n"

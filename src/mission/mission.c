@@ -548,6 +548,8 @@ titop_status titop_mission_get_design(const titop_mission *m, titop_mission_desi
     for (int a = 0; a < 3; a++) d->thr_torque[3 * j + a] = c->tB[6 * j + a], d->thr_force[3 * j + a] = c->tB[6 * j + 3 + a];
   d->has_los = c->has_los;
   memcpy(d->los_gain, c->Glos, sizeof d->los_gain);
+  d->has_fsm = c->nf == 2;
+  memcpy(d->fsm_gain, c->Gfsm, sizeof d->fsm_gain);
   return TITOP_OK;
 }
 

@@ -9,7 +9,7 @@
  *               the origin and P' = F (titop_sim_deriv, then the invariants of the speeds it
  *               gives: exact, the momenta are linear in the speeds), torque about G = H' - G x P'
  *   LOS         d(LOS)/d(theta) of small rigid rotations of the whole spacecraft (central
- *               differences of the ideal outputs).
+ *               differences of the ideal outputs); the FSM's d(LOS)/d(angle) likewise.
  * The limits (torque_max, thrust_max) and the FSM gain are filled by the caller (mission.c). */
 #include <math.h>
 #include <stdint.h>
@@ -164,6 +164,40 @@ static titop_status probe_los(titop_sim *sim, size_t nx, size_t ny, const double
   return TITOP_OK;
 }
 
+/* The FSM of the telescope whose LOS is LOS.thx/y: its commands "LOS.fsm_tip", "LOS.fsm_tilt" and the
+ * static gain d(LOS)/d(mirror angle): the mirror's state displaced when the FSM has dynamics (its DC
+ * gain from the command is 1), else the held command (a static FSM, the LFT's). */
+static titop_status probe_fsm(titop_sim *sim, size_t nx, const double *x0, double *x, double *y, double *yp,
+                              ctl_design *d) {
+  static const char *const nm[2] = {"LOS.fsm_tip", "LOS.fsm_tilt"};
+  size_t ix, iy, iu[2], is[2];
+  titop_status st;
+  if (!d->has_los || titop_sim_find(sim, TITOP_CHAN_OUTPUT, "LOS.thx", &ix) < 0 ||
+      titop_sim_find(sim, TITOP_CHAN_OUTPUT, "LOS.thy", &iy) < 0 ||
+      titop_sim_find(sim, TITOP_CHAN_INPUT, nm[0], &iu[0]) < 0 || titop_sim_find(sim, TITOP_CHAN_INPUT, nm[1], &iu[1]) < 0) {
+    titop__err_reset();
+    return TITOP_OK;
+  }
+  int dyn = titop_sim_find(sim, TITOP_CHAN_STATE, nm[0], &is[0]) == TITOP_OK &&
+            titop_sim_find(sim, TITOP_CHAN_STATE, nm[1], &is[1]) == TITOP_OK;
+  titop__err_reset();
+  for (int k = 0; k < 2; k++) {
+    for (int sgn = 0; sgn < 2; sgn++) {
+      double h = sgn ? -PROBE_ANGLE : PROBE_ANGLE;
+      rest_state(nx, x0, x);
+      if (dyn) x[is[k]] = h;
+      else if ((st = titop_sim_set_input(sim, nm[k], h)) < 0) return st;
+      if ((st = titop_sim_outputs(sim, 0.0, x, sgn ? yp : y)) < 0) return st;
+    }
+    if (!dyn && (st = titop_sim_set_input(sim, nm[k], 0.0)) < 0) return st;
+    d->Gfsm[2 * k] = (y[ix] - yp[ix]) / (2.0 * PROBE_ANGLE);
+    d->Gfsm[2 * k + 1] = (y[iy] - yp[iy]) / (2.0 * PROBE_ANGLE);
+    d->fu[k] = iu[k];
+  }
+  d->nf = 2;
+  return TITOP_OK;
+}
+
 titop_status mission__design(titop_sim *sim, const unsigned char *is_thr, ctl_design *d) {
   titop_status st = TITOP_OK;
   size_t nx, nu, ny;
@@ -184,6 +218,7 @@ titop_status mission__design(titop_sim *sim, const unsigned char *is_thr, ctl_de
   TITOP_TRY(probe_wheels(sim, nx, nu, ny, x0, x, y, d));
   TITOP_TRY(probe_thrusters(sim, nx, nu, is_thr, x0, x, dx, u, G, d));
   TITOP_TRY(probe_los(sim, nx, ny, x0, x, y, yp, d));
+  TITOP_TRY(probe_fsm(sim, nx, x0, x, y, yp, d));
 done:
   if (x0) titop_sim_set_effects(sim, mask);
   free(x0);

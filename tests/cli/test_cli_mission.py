@@ -242,3 +242,22 @@ def test_spcm_short(tmp_path):
     res = json.load(open(os.path.join(d, "results.json")))
     assert [p["name"] for p in res["phases"]] == ["slew", "coarse", "fine"]
     assert all(p["start"] is not None for p in res["phases"])
+
+
+def test_sim_scenario(tmp_path, report):
+    """`titop sim --scenario`: the same timeline through the simulator's command; its histories are the
+    mission's (same seed, same commands), the thrusters act only in the slew, the wheels only after."""
+    out = str(tmp_path / "run.mat")
+    run("sim", SPEC, "--scenario", SCEN, "--seed", "5", "-o", out, "--quiet")
+    a, b = sio.loadmat(out), sio.loadmat(os.path.join(report, "run.mat"))
+    assert np.array_equal(a["t"], b["t"]) and np.array_equal(a["y"], b["y"]) and np.array_equal(a["u"], b["u"])
+    assert a["x"].shape[0] == len(a["t"].ravel())
+    res = json.load(open(os.path.join(report, "results.json")))
+    t_sw = res["phases"][1]["start"]
+    t = a["t"].ravel()
+    un = str(a["input_names"][0]).split(",")
+    thr = np.abs(a["u"][:, [i for i, n in enumerate(un) if n.startswith("THR")]]).max(axis=1)
+    rw = np.abs(a["u"][:, [i for i, n in enumerate(un) if n.endswith(".Tm")]]).max(axis=1)
+    assert thr[t < t_sw - 1e-9].max() > 0 and thr[t >= t_sw - 1e-9].max() == 0
+    assert rw[t < t_sw - 1e-9].max() == 0 and rw[t >= t_sw - 1e-9].max() > 0
+    assert run("sim", SPEC, "--scenario", SCEN, "--duration", "5", "-o", out, check=False).returncode == 2
