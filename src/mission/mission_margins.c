@@ -42,10 +42,9 @@ typedef struct sec {
 } sec;
 
 /* g = g2 g1 (g1 first): A = [A1 0; B2 C1 A2], B = [B1; B2 D1], C = [D2 C1 C2], D = D2 D1. */
-static void series(size_t *n, double *A, double *B, double *C, double *D, const sec *s2, size_t cap) {
+static void series(size_t *n, double *A, double *B, double *C, double *D, const sec *s2) {
   size_t n1 = *n, n2 = s2->n, N = n1 + n2;
   double An[64 * 64] = {0}, Bn[64] = {0}, Cn[64] = {0};
-  (void)cap;
   for (size_t i = 0; i < n1; i++) {
     for (size_t j = 0; j < n1; j++) An[i + N * j] = A[i + n1 * j];
     Bn[i] = B[i];
@@ -71,16 +70,16 @@ static void chain(const ctl_law *l, size_t *n, double *A, double *B, double *C, 
   if (l->rolloff > 0.0) { /* w^2 / (s^2 + 2 z w s + w^2): x1' = x2, x2' = -w^2 x1 - 2 z w x2 + u, y = w^2 x1 */
     double w = l->rolloff;
     sec s = {2, {0.0, -w * w, 1.0, -1.4 * w}, {0.0, 1.0}, {w * w, 0.0}, 0.0};
-    series(n, A, B, C, D, &s, 64);
+    series(n, A, B, C, D, &s);
   }
   for (size_t k = 0; k < l->nnotch; k++) { /* 1 + 2 (zz - zp) w s / (s^2 + 2 zp w s + w^2) */
     double w = l->notch[k];
     sec s = {2, {0.0, -w * w, 1.0, -0.8 * w}, {0.0, 1.0}, {0.0, 2.0 * (0.02 - 0.4) * w}, 1.0};
-    series(n, A, B, C, D, &s, 64);
+    series(n, A, B, C, D, &s);
   }
   double tau = 0.5 * l->ts; /* e^{-s tau} ~ (1 - s tau/2) / (1 + s tau/2) = -1 + 2 / (1 + s tau / 2) */
   sec s = {1, {-2.0 / tau}, {2.0 / tau}, {2.0}, -1.0};
-  series(n, A, B, C, D, &s, 64);
+  series(n, A, B, C, D, &s);
 }
 
 /* Rotation of a unit quaternion (sensor -> body), column-major. */
