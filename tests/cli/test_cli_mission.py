@@ -237,11 +237,14 @@ def test_bad_scenarios(tmp_path):
 @pytest.mark.skipif(os.environ.get("TITOP_MISSION_SPCM") != "1", reason="the SPCM timeline runs in the normal build only")
 def test_spcm_short(tmp_path):
     d = fly(tmp_path / "spcm", os.path.join(ROOT, "data", "spcm.json"),
-            os.path.join(ROOT, "tests", "mission", "scenario_short.json"))
+            os.path.join(ROOT, "tests", "mission", "scenario_short.json"), "--margins", "2")
     check_complete(d)
     res = json.load(open(os.path.join(d, "results.json")))
     assert [p["name"] for p in res["phases"]] == ["slew", "coarse", "fine"]
     assert all(p["start"] is not None for p in res["phases"])
+    # the margins table: the two wheel phases, nominal and 2 samples each
+    assert sorted({m["phase"] for m in res["margins"]}) == ["coarse", "fine"] and len(res["margins"]) == 6
+    assert "Controller margins" in open(os.path.join(d, "report.md")).read()
 
 
 def test_sim_scenario(tmp_path, report):
