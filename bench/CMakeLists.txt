@@ -25,3 +25,7 @@ target_compile_definitions(bench_sim PRIVATE TITOP_SOURCE_DIR="${PROJECT_SOURCE_
 add_executable(bench_metrics bench_metrics.c)
 target_link_libraries(bench_metrics PRIVATE titop m)
 target_compile_options(bench_metrics PRIVATE ${TITOP_WARN})
+add_executable(bench_mission bench_mission.c)
+target_link_libraries(bench_mission PRIVATE titop m)
+target_compile_options(bench_mission PRIVATE ${TITOP_WARN})
+target_compile_definitions(bench_mission PRIVATE TITOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
