@@ -34,18 +34,6 @@
 #define NULL_GAIN 0.01      /* null-space wheel-speed loop, 1/s */
 #define FORCE_WEIGHT 0.5    /* m: a newton of net thrust weighs as 0.5 N m of torque error */
 
-static void qmul(const double a[4], const double b[4], double c[4]) {
-  c[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-  c[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-  c[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-  c[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-}
-
-static void qnorm(double q[4]) {
-  double n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  for (int i = 0; i < 4; i++) q[i] /= n;
-}
-
 static void matvec3(const double *A, const double *x, double *y) {
   for (int a = 0; a < 3; a++) y[a] = A[a] * x[0] + A[a + 3] * x[1] + A[a + 6] * x[2];
 }
@@ -102,21 +90,19 @@ titop_status ctl__baseline_step(ctl_baseline *c, size_t phase, double t, const d
   if (l->yq != SIZE_MAX) {
     double qs[4], mi[4] = {l->qmount[0], -l->qmount[1], -l->qmount[2], -l->qmount[3]};
     memcpy(qs, y + l->yq, sizeof qs);
-    qmul(qs, mi, c->qest);
-    qnorm(c->qest);
+    ctl__qmul(qs, mi, c->qest);
+    ctl__qnorm(c->qest);
   } else if (c->started) {
     double th = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * l->ts, dq[4] = {1, 0, 0, 0}, q[4];
     if (th > 0.0)
       for (int a = 0; a < 3; a++) dq[1 + a] = sin(0.5 * th) * w[a] * l->ts / th;
     dq[0] = cos(0.5 * th);
-    qmul(c->qest, dq, q);
+    ctl__qmul(c->qest, dq, q);
     memcpy(c->qest, q, sizeof q);
-    qnorm(c->qest);
+    ctl__qnorm(c->qest);
   }
-  double qrc[4] = {qr[0], -qr[1], -qr[2], -qr[3]}, qe[4], e[3], we[3];
-  qmul(qrc, c->qest, qe);
-  double sg = qe[0] < 0.0 ? -2.0 : 2.0;
-  for (int a = 0; a < 3; a++) e[a] = sg * qe[1 + a];
+  double e[3], we[3];
+  ctl__qerr(qr, c->qest, e);
   if (l->ylos != SIZE_MAX && d->has_los && (l->ylosv == SIZE_MAX || y[l->ylosv] > 0.5)) {
     /* the body's share of the measured LOS (the FSM's removed), x and y from G_los[:, 0:2] */
     double s0 = y[l->ylos], s1 = y[l->ylos + 1];

@@ -64,22 +64,6 @@ struct titop_mission {
   double science;
 };
 
-static void qmul(const double a[4], const double b[4], double c[4]) {
-  c[0] = a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3];
-  c[1] = a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2];
-  c[2] = a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1];
-  c[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
-}
-
-/* e = 2 sgn(q_e0) vec(q_e), q_e = a^-1 (x) b: the rotation vector of b relative to a (small). */
-static void qerr(const double a[4], const double b[4], double e[3]) {
-  double ac[4] = {a[0], -a[1], -a[2], -a[3]}, qe[4];
-  qmul(ac, b, qe);
-  double n = sqrt(qe[0] * qe[0] + qe[1] * qe[1] + qe[2] * qe[2] + qe[3] * qe[3]);
-  double s = (qe[0] < 0.0 ? -2.0 : 2.0) / n;
-  for (int i = 0; i < 3; i++) e[i] = s * qe[1 + i];
-}
-
 /* The guidance at t: theta = theta_f (1 - (1 + w t) e^{-w t}) about the slew axis (critically
  * damped second-order reference, docs/mission.md 5.1), its rate and acceleration. */
 static void guidance(const titop_mission *m, double t, double *r) {
@@ -90,7 +74,7 @@ static void guidance(const titop_mission *m, double t, double *r) {
     thdd = m->angle * w * w * (1.0 - w * t) * e;
   }
   double dq[4] = {cos(0.5 * th), sin(0.5 * th) * m->axis[0], sin(0.5 * th) * m->axis[1], sin(0.5 * th) * m->axis[2]};
-  qmul(m->q0, dq, r + TITOP_MISSION_QREF);
+  ctl__qmul(m->q0, dq, r + TITOP_MISSION_QREF);
   for (int a = 0; a < 3; a++) {
     r[TITOP_MISSION_WREF + a] = thd * m->axis[a];
     r[TITOP_MISSION_AREF + a] = thdd * m->axis[a];
@@ -120,12 +104,12 @@ static titop_status on_control(void *user, double t, size_t ny, const double *y,
   guidance(m, t, ch);
   double nanv = NAN;
   for (int i = TITOP_MISSION_NREF; i < TITOP_MISSION_NCHAN; i++) ch[i] = nanv;
-  qerr(ch + TITOP_MISSION_QREF, y + m->yq_true, ch + TITOP_MISSION_ATT);
+  ctl__qerr(ch + TITOP_MISSION_QREF, y + m->yq_true, ch + TITOP_MISSION_ATT);
   if (m->ylos_true != SIZE_MAX) ch[TITOP_MISSION_LOS] = y[m->ylos_true], ch[TITOP_MISSION_LOS + 1] = y[m->ylos_true + 1];
   if (m->yq_meas != SIZE_MAX) {
     double mi[4] = {m->qmount_meas[0], -m->qmount_meas[1], -m->qmount_meas[2], -m->qmount_meas[3]}, qb[4];
-    qmul(y + m->yq_meas, mi, qb);
-    qerr(ch + TITOP_MISSION_QREF, qb, ch + TITOP_MISSION_MATT);
+    ctl__qmul(y + m->yq_meas, mi, qb);
+    ctl__qerr(ch + TITOP_MISSION_QREF, qb, ch + TITOP_MISSION_MATT);
   }
   int los_ok = m->ylos_meas != SIZE_MAX && (m->ylos_valid == SIZE_MAX || y[m->ylos_valid] > 0.5);
   ch[TITOP_MISSION_MLOS] = los_ok ? y[m->ylos_meas] : 0.0;
@@ -139,7 +123,7 @@ static titop_status on_control(void *user, double t, size_t ny, const double *y,
   if (m->laws[ph].ylos != SIZE_MAX) { /* a phase on a LOS sensor points at its star: the target itself */
     memcpy(ch + TITOP_MISSION_QREF, m->qt, sizeof m->qt);
     for (int a = 0; a < 3; a++) ch[TITOP_MISSION_WREF + a] = ch[TITOP_MISSION_AREF + a] = 0.0;
-    qerr(ch + TITOP_MISSION_QREF, y + m->yq_true, ch + TITOP_MISSION_ATT);
+    ctl__qerr(ch + TITOP_MISSION_QREF, y + m->yq_true, ch + TITOP_MISSION_ATT);
   }
   if (m->plugin) {
     st = titop__plugin_call(m->plugin, t, m->yext, u);
@@ -346,7 +330,7 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
     memcpy(m->q0, x + 3, sizeof m->q0);
     free(x);
     double h = 0.5 * m->angle, dq[4] = {cos(h), sin(h) * m->axis[0], sin(h) * m->axis[1], sin(h) * m->axis[2]};
-    qmul(m->q0, dq, m->qt);
+    ctl__qmul(m->q0, dq, m->qt);
     if (st < 0) goto done;
     const char *s0 = titop_sim_get_name(m->sim, TITOP_CHAN_STATE, 0); /* "<root>.x" */
     char buf[TITOP_CHANNEL_NAME_MAX];

@@ -28,6 +28,15 @@ void ctl__biquad_prime(ctl_biquad *f, double x);
 /* H(e^{j w ts}): the frequency response (for the margins). */
 void ctl__biquad_freq(const ctl_biquad *f, double w, double ts, double *re, double *im);
 
+/* ---- ctl_quat.c: quaternions (scalar first) ---------------------------------------------------- */
+
+void ctl__qmul(const double a[4], const double b[4], double c[4]); /* c = a (x) b */
+void ctl__qnorm(double q[4]);
+/* e = 2 sgn(q_e0) vec(q_e), q_e = a^-1 (x) b: the rotation vector of b relative to a (small). */
+void ctl__qerr(const double a[4], const double b[4], double e[3]);
+/* The rotation matrix of a unit quaternion, column-major. */
+void ctl__qdcm(const double q[4], double R[9]);
+
 /* ---- ctl_alloc.c: actuator allocation -------------------------------------------------------- */
 
 /* Non-negative least squares min ||A x - b||, x >= 0 (Lawson and Hanson 1974, ch. 23), A m x n

@@ -82,14 +82,6 @@ static void chain(const ctl_law *l, size_t *n, double *A, double *B, double *C, 
   series(n, A, B, C, D, &s);
 }
 
-/* Rotation of a unit quaternion (sensor -> body), column-major. */
-static void qdcm(const double q[4], double R[9]) {
-  double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0] = 1 - 2 * (y * y + z * z), R[3] = 2 * (x * y - w * z), R[6] = 2 * (x * z + w * y);
-  R[1] = 2 * (x * y + w * z), R[4] = 1 - 2 * (x * x + z * z), R[7] = 2 * (y * z - w * x);
-  R[2] = 2 * (x * z - w * y), R[5] = 2 * (y * z + w * x), R[8] = 1 - 2 * (x * x + y * y);
-}
-
 /* K(s): inputs [measurement (na = 3 attitude angles, or 2 LOS angles); w (3)], outputs minus the
  * body torque (3). The attitude error e = Ee_s s + Ee_u u: with a star tracker e = R_m theta_s;
  * with a LOS sensor e_z = z, z' = w_z (the gyro-propagated estimate, [ctl-est]) and
@@ -184,7 +176,7 @@ titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spe
     const char *gyr = mission__output_name(m, l->yw);
     size_t na = los ? 2 : 3;
     double Re[9];
-    qdcm(l->qmount, Re);
+    ctl__qdcm(l->qmount, Re); /* sensor -> body */
     static const char *const ax[3] = {"thx", "thy", "thz"}, *const wx[3] = {"wx", "wy", "wz"};
     for (size_t k = 0; k < na; k++) snprintf(on[k], sizeof on[k], "%.*s.%s", (int)(strchr(att, '.') - att), att, ax[k]);
     for (int k = 0; k < 3; k++) snprintf(on[na + k], sizeof on[na + k], "%.*s.%s", (int)(strchr(gyr, '.') - gyr), gyr, wx[k]);
