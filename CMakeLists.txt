@@ -54,7 +54,7 @@ set(TITOP_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "s
 get_filename_component(TITOP_SHARED_DATA "${TITOP_SHARED_DATA}" ABSOLUTE)
 
 file(GLOB TITOP_SOURCES CONFIGURE_DEPENDS src/core/*.c src/lft/*.c src/elements/*.c src/assembly/*.c src/io/*.c
-  src/fem/*.c src/analysis/*.c src/sim/*.c src/metrics/*.c src/mission/*.c)
+  src/fem/*.c src/analysis/*.c src/sim/*.c src/metrics/*.c src/mission/*.c src/campaign/*.c)
 
 # One object library compiled once with -fPIC feeds both the shared and the static library.
 add_library(titop_obj OBJECT ${TITOP_SOURCES})
@@ -87,6 +87,20 @@ set_target_properties(titop_cli PROPERTIES OUTPUT_NAME titop)
 target_include_directories(titop_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/cli)
 target_compile_options(titop_cli PRIVATE ${TITOP_WARN})
 target_link_libraries(titop_cli PRIVATE titop m)
+# MPI for `mpirun titop campaign` (Debian libopenmpi-dev): optional; AUTO uses it when found.
+set(TITOP_MPI AUTO CACHE STRING "Build the MPI engine of titop campaign (ON, OFF, AUTO)")
+if(NOT TITOP_MPI STREQUAL "OFF")
+  if(TITOP_MPI STREQUAL "ON")
+    find_package(MPI REQUIRED COMPONENTS C)
+  else()
+    find_package(MPI QUIET COMPONENTS C)
+  endif()
+  if(MPI_C_FOUND)
+    target_compile_definitions(titop_cli PRIVATE TITOP_HAVE_MPI)
+    target_link_libraries(titop_cli PRIVATE MPI::MPI_C)
+  endif()
+endif()
+set(TITOP_HAVE_MPI ${MPI_C_FOUND})
 install(TARGETS titop_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # the Python helper scripts (--png plots, the mission report): the installed copies (relative
 # to the executable), else the source tree's

@@ -5,6 +5,7 @@
  *   titop_param_init_percent(&p, name, nom, pct)    p in nom (1 -/+ pct/100)
  *   titop_param_check(&p)                           validate a filled record
  *   titop_param_center(&p), titop_param_halfwidth(&p)   c = (lo+hi)/2, h = (hi-lo)/2
+ *   titop_param_sample(&p, seed, k, &x)             draw k of its distribution (Philox stream)
  *
  * Normalisation (DESIGN section 5, lft.md section B.1): p = c + h d with
  * d in [-1, 1]; the uncertain LFT closes on d, never on p. The nominal value
@@ -12,6 +13,8 @@
  */
 #ifndef TITOP_PARAM_H
 #define TITOP_PARAM_H
+
+#include <stdint.h>
 
 #include "titop/status.h"
 
@@ -68,6 +71,22 @@ TITOP_API titop_status titop_param_init_percent(titop_param *p, const char *name
  * Verified:  tests/lft/test_lft_errors.c.
  */
 TITOP_API titop_status titop_param_check(const titop_param *p);
+
+/* titop_param_sample -- draw k of a parameter from its distribution.
+ * Purpose:   x ~ U[lo, hi] (uniform) or N(nominal, sigma^2) truncated to [lo, hi] (normal),
+ *            from the Philox stream (seed, k, fnv1a64(name)): x depends only on (seed, k) and
+ *            the parameter's own definition (titop/rng.h), never on other parameters or on the
+ *            order of the draws. titop_lft_sample applies it to every block of an LFT.
+ * Arguments: p [in] a valid record (titop_param_check); seed, k [in]; x [out].
+ * Returns:   TITOP_OK; TITOP_E_NULL; the codes of titop_param_check; TITOP_E_NOCONV (the
+ *            truncated normal's rejection exhausted: probability < 1e-170).
+ * Method:    inverse-CDF uniform; truncated normal by rejection (normal proposals when the
+ *            range is at least sigma wide, else uniform proposals weighted by the density).
+ * Cost:      O(1) expected. Thread safe.
+ * Verified:  tests/lft/test_lft_sample.c (moments, bit-identical repeats, = titop_lft_sample),
+ *            tests/campaign/test_campaign_plan.c (campaign sample k = titop_lft_sample(k)).
+ */
+TITOP_API titop_status titop_param_sample(const titop_param *p, uint64_t seed, uint64_t k, double *x);
 
 /* Centre c = (lo + hi)/2 and half-width h = (hi - lo)/2 (queries, no status). */
 TITOP_API double titop_param_center(const titop_param *p);

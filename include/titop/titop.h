@@ -51,6 +51,7 @@
 #include "titop/metrics.h"
 #include "titop/scenario.h"
 #include "titop/mission.h"
+#include "titop/campaign.h"
 #include "titop/io.h"
 #include "titop/fem.h"
 #include "titop/fem_cb.h"

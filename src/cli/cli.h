@@ -37,6 +37,7 @@ int cmd_mu(int argc, char **argv);      /* cmd_analysis.c */
 int cmd_sim(int argc, char **argv);       /* cmd_sim.c */
 int cmd_linearize(int argc, char **argv); /* cmd_sim.c */
 int cmd_mission(int argc, char **argv);   /* cmd_mission.c */
+int cmd_campaign(int argc, char **argv);  /* cmd_campaign.c */
 
 /* ---- models (cli_model.c) ----------------------------------------------------------- */
 
@@ -101,6 +102,9 @@ int cli_plot(const char *verb, const char *csv, const char *png, const char *tit
 /* cli_report -- draw the mission report of DIR (results.json, mission.mat, run.mat) with
  * scripts/mission_report.py ($TITOP_REPORT_SCRIPT overrides): PNG plots, report.md, index.html. */
 int cli_report(const char *verb, const char *dir);
+/* cli_script -- run /usr/bin/python3 scripts/<name> DIR ($<env> overrides the script's path):
+ * the report drawers. CLI_OK or CLI_BAD_INPUT (message printed). */
+int cli_script(const char *verb, const char *name, const char *env, const char *dir);
 
 /* Report a library failure: "titop <verb>: <message>" on stderr; returns CLI_BAD_INPUT. */
 int cli_fail(const char *verb, titop_status st);

@@ -198,9 +198,13 @@ int cli_plot(const char *verb, const char *csv, const char *png, const char *tit
   return run_python(verb, "--png", "plotting", "TITOP_PLOT_SCRIPT", argv);
 }
 
-int cli_report(const char *verb, const char *dir) {
+int cli_script(const char *verb, const char *name, const char *env, const char *dir) {
   char buf[PATH_MAX];
-  const char *script = find_script("mission_report.py", "TITOP_REPORT_SCRIPT", buf, sizeof buf);
+  const char *script = find_script(name, env, buf, sizeof buf);
   char *argv[] = {(char *)PYTHON, (char *)script, (char *)dir, NULL};
-  return run_python(verb, "report", "report", "TITOP_REPORT_SCRIPT", argv);
+  return run_python(verb, "report", "report", env, argv);
+}
+
+int cli_report(const char *verb, const char *dir) {
+  return cli_script(verb, "mission_report.py", "TITOP_REPORT_SCRIPT", dir);
 }

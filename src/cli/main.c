@@ -146,6 +146,24 @@ static const cli_verb verbs[] = {
      "  stability limit, docs/simulator.md (S7b)).\n"
      "  Exit 0 when the mission ran (whether or not\n"
      "  the requirements pass: see results.json all_pass), 1 when it failed (what it recorded is written).\n"},
+    {"campaign", cmd_campaign, "Monte Carlo campaigns of missions or linear analyses (threads, MPI, shards)",
+     "usage: titop campaign SPEC --scenario FILE -n N [--seed S] -o DIR [--linear] [-j W] [--shard K/M]\n"
+     "                      [--method rk4|exprk4|cvode --step DT] [--controller lib.so [--controller-args STR]]\n"
+     "                      [--no-report] [--quiet]\n"
+     "       titop campaign rerun DIR --run K [--report OUT] [--quiet]\n"
+     "       titop campaign merge -o OUT DIR... [--no-report] [--quiet]\n"
+     "  Run N missions (--linear: N analyses of the baseline laws on the LFT, no simulation), run k\n"
+     "  on the spacecraft drawn from the spec's uncertain parameters with seed (S, k) and its own\n"
+     "  noise seed (docs/campaign.md). DIR receives campaign.json (the settings), runs/run_<k>.json\n"
+     "  (one row per run, written as it ends), results.csv and results.mat (run, seed, status,\n"
+     "  parameters, every metric, message), summary.json (statistics, worst cases with their\n"
+     "  parameters, quantile statements with the runs they rest on) and, unless --no-report,\n"
+     "  summary.md, index.html and PNGs (scripts/campaign_report.py). Running it again on DIR\n"
+     "  resumes: the runs already recorded are skipped. A run that fails is recorded with its error.\n"
+     "  -j W: W worker processes (default: the cores). Under mpirun (built with MPI): rank 0 hands\n"
+     "  runs to the other ranks. --shard K/M: the runs k with k mod M = K - 1 (Slurm job arrays);\n"
+     "  `merge` joins the shards' directories. `rerun` repeats run K and checks it bit-identical;\n"
+     "  --report OUT also writes its `titop mission` report (the worst case's plots).\n"},
     {"metrics", cmd_metrics, "ESA pointing error indices of recorded time histories",
      "usage: titop metrics RUN --signal NAME[,NAME] [--signal ...] --index APE|MPE|RPE|PDE [--dt S] [--dts S]\n"
      "                     [--rpe pooled|end|centre] [--p P] [--interpretation temporal] [--from T0] [--to T1]\n"

@@ -1,0 +1,316 @@
+/* campaign.c -- the plan of a Monte Carlo campaign and one run of it (titop/campaign.h,
+ * docs/campaign.md sections 1-3).
+ *
+ * Run k is a pure function of (seed, k): its spacecraft is titop_param_sample(p_i, seed, k) for
+ * every uncertain parameter of the spec, its noise seed the first 53 bits of the Philox stream
+ * (seed, k, NOISE_STREAM). Nothing else enters a run, so the scheduler may hand any run to any
+ * process in any order. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "titop/campaign.h"
+#include "titop/rng.h"
+#include "err.h"
+
+/* The sub-stream of a run's noise seed: "noise" in ASCII (any constant distinct from the
+ * parameters' name hashes would do; this one is the documented one). */
+#define NOISE_STREAM UINT64_C(0x6e6f697365)
+#define SEED_BITS UINT64_C(0x1fffffffffffff) /* 53 bits: exact in a double (the results table) */
+#define MARGIN_GM_DB 6.0                       /* the margins a linear run must meet (issue 9) */
+#define MARGIN_PM_DEG 30.0
+#define NAME_MAX_LEN 256
+
+struct titop_campaign {
+  const titop_spec *spec;
+  const titop_scenario *sc;
+  titop_campaign_kind kind;
+  uint64_t seed;
+  size_t np;
+  titop_param *par;  /* the sampled parameters (strings borrowed from the spec) */
+  const char **pname;
+  size_t ncol;
+  char **col;
+  int *sense;        /* per column: +1 larger is worse, -1 smaller is worse, 0 neither */
+  size_t nlin;       /* linear: the analysed phases */
+  size_t *lin_phase;
+  char *ctl, *ctl_args;
+  int have_method;
+  titop_sim_method method;
+  double step;
+};
+
+static char *dup_str(const char *s) {
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
+}
+
+static titop_status add_col(titop_campaign *c, const char *a, const char *b, int sense) {
+  char buf[NAME_MAX_LEN];
+  snprintf(buf, sizeof buf, "%s%s", a, b);
+  if (!(c->col[c->ncol] = dup_str(buf))) TITOP_FAIL(TITOP_E_NOMEM, "column names");
+  c->sense[c->ncol++] = sense;
+  return TITOP_OK;
+}
+
+/* The spec's uncertain parameters. */
+static titop_status plan_params(titop_campaign *c) {
+  size_t n = titop_spec_nparams(c->spec);
+  c->par = calloc(n ? n : 1, sizeof *c->par);
+  c->pname = calloc(n ? n : 1, sizeof *c->pname);
+  if (!c->par || !c->pname) TITOP_FAIL(TITOP_E_NOMEM, "%zu parameters", n);
+  for (size_t i = 0; i < n; i++) {
+    titop_param p;
+    titop_status st = titop_spec_get_param(c->spec, i, &p);
+    if (st < 0) return st;
+    if (p.kind != TITOP_PARAM_UNCERTAIN) continue;
+    c->pname[c->np] = p.name;
+    c->par[c->np++] = p;
+  }
+  return TITOP_OK;
+}
+
+/* The linear analysis of the spacecraft at values: margins of each wheel phase at sample 0. */
+static titop_status analyse(const titop_campaign *c, const double *values, titop_mission_margin *out, size_t cap,
+                            size_t *nout) {
+  titop_mission *m = NULL;
+  titop_status st = titop_mission_new(c->spec, c->sc, c->np, c->pname, values, &m), s2;
+  if (st >= 0 && (s2 = titop_mission_margins(m, c->spec, 0, 0, cap, out, nout)) != TITOP_OK) st = s2;
+  titop_mission_free(m);
+  return st;
+}
+
+static titop_status plan_columns(titop_campaign *c) {
+  size_t nph = titop_scenario_nphases(c->sc), nrq = titop_scenario_nreqs(c->sc);
+  size_t cap = c->kind == TITOP_CAMPAIGN_MISSION ? 2 * nrq + nph + 2 : 5 * nph + 1;
+  c->col = calloc(cap, sizeof *c->col);
+  c->sense = calloc(cap, sizeof *c->sense);
+  if (!c->col || !c->sense) TITOP_FAIL(TITOP_E_NOMEM, "%zu columns", cap);
+  titop_status st = TITOP_OK;
+  if (c->kind == TITOP_CAMPAIGN_MISSION) {
+    for (size_t i = 0; i < nrq && st >= 0; i++) {
+      titop_scenario_req q;
+      titop_scenario_get_req(c->sc, i, &q);
+      if ((st = add_col(c, q.name, "", 1)) >= 0) st = add_col(c, q.name, ".pass", -1);
+    }
+    for (size_t i = 0; i < nph && st >= 0; i++) {
+      titop_scenario_phase p;
+      titop_scenario_get_phase(c->sc, i, &p);
+      st = add_col(c, p.name, ".start", 0);
+    }
+    if (st >= 0) st = add_col(c, "science_time", "", -1);
+    return st >= 0 ? add_col(c, "all_pass", "", -1) : st;
+  }
+  /* linear: which phases the margins analyse, found on the nominal spacecraft */
+  double *nom = malloc((c->np ? c->np : 1) * sizeof *nom);
+  titop_mission_margin *mm = calloc(nph ? nph : 1, sizeof *mm);
+  size_t nm = 0;
+  if (!nom || !mm) st = TITOP_RAISE(TITOP_E_NOMEM, "the nominal analysis");
+  for (size_t i = 0; st >= 0 && i < c->np; i++) nom[i] = c->par[i].nominal;
+  if (st >= 0 && (st = analyse(c, nom, mm, nph, &nm)) < 0) titop__err_wrap(st, "titop_campaign_new (nominal)");
+  if (st >= 0 && !(c->lin_phase = calloc(nm ? nm : 1, sizeof *c->lin_phase)))
+    st = TITOP_RAISE(TITOP_E_NOMEM, "phases");
+  static const char *const suffix[5] = {".stable", ".gm_db", ".pm_deg", ".disk_alpha", ".multi_alpha"};
+  for (size_t i = 0; st >= 0 && i < nm; i++) {
+    titop_scenario_phase p;
+    titop_scenario_get_phase(c->sc, mm[i].phase, &p);
+    c->lin_phase[c->nlin++] = mm[i].phase;
+    for (int s = 0; s < 5 && st >= 0; s++) st = add_col(c, p.name, suffix[s], -1);
+  }
+  if (st >= 0) st = add_col(c, "all_pass", "", -1);
+  free(nom);
+  free(mm);
+  return st;
+}
+
+titop_status titop_campaign_new(const titop_spec *spec, const titop_scenario *sc, titop_campaign_kind kind,
+                                uint64_t seed, titop_campaign **out) {
+  TITOP_ENTER();
+  if (!out) TITOP_FAIL(TITOP_E_NULL, "out is NULL");
+  *out = NULL;
+  if (!spec || !sc) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", spec ? "sc" : "spec");
+  if (kind != TITOP_CAMPAIGN_MISSION && kind != TITOP_CAMPAIGN_LINEAR)
+    TITOP_FAIL(TITOP_E_ARG, "kind %d: expected TITOP_CAMPAIGN_MISSION or TITOP_CAMPAIGN_LINEAR", (int)kind);
+  titop_campaign *c = calloc(1, sizeof *c);
+  if (!c) TITOP_FAIL(TITOP_E_NOMEM, "the campaign");
+  c->spec = spec, c->sc = sc, c->kind = kind, c->seed = seed;
+  titop_status st = plan_params(c);
+  if (st >= 0) st = plan_columns(c);
+  if (st < 0) {
+    titop_campaign_free(c);
+    return st;
+  }
+  *out = c;
+  return st;
+}
+
+void titop_campaign_free(titop_campaign *c) {
+  if (!c) return;
+  for (size_t i = 0; i < c->ncol; i++) free(c->col[i]);
+  free(c->col);
+  free(c->sense);
+  free(c->par);
+  free(c->pname);
+  free(c->lin_phase);
+  free(c->ctl);
+  free(c->ctl_args);
+  free(c);
+}
+
+titop_status titop_campaign_set_controller(titop_campaign *c, const char *path, const char *args) {
+  TITOP_ENTER();
+  if (!c) TITOP_FAIL(TITOP_E_NULL, "c is NULL");
+  if (c->kind == TITOP_CAMPAIGN_LINEAR && path)
+    TITOP_FAIL(TITOP_E_MISUSE, "a linear campaign analyses the baseline laws: no controller library");
+  char *p = path ? dup_str(path) : NULL, *a = path && args ? dup_str(args) : NULL;
+  if ((path && !p) || (path && args && !a)) {
+    free(p), free(a);
+    TITOP_FAIL(TITOP_E_NOMEM, "controller path");
+  }
+  free(c->ctl), free(c->ctl_args);
+  c->ctl = p, c->ctl_args = a;
+  return TITOP_OK;
+}
+
+titop_status titop_campaign_set_method(titop_campaign *c, titop_sim_method method, double step) {
+  TITOP_ENTER();
+  if (!c) TITOP_FAIL(TITOP_E_NULL, "c is NULL");
+  if (method != TITOP_SIM_RK4 && method != TITOP_SIM_EXPRK4 && method != TITOP_SIM_CVODE)
+    TITOP_FAIL(TITOP_E_ARG, "method %d unknown", (int)method);
+  if (!(step >= 0.0) || !isfinite(step)) TITOP_FAIL(TITOP_E_ARG, "step %g: expected >= 0 (0: the default)", step);
+  c->have_method = 1, c->method = method, c->step = step;
+  return TITOP_OK;
+}
+
+size_t titop_campaign_nparams(const titop_campaign *c) { return c ? c->np : 0; }
+
+titop_status titop_campaign_get_param(const titop_campaign *c, size_t i, titop_param *p) {
+  TITOP_ENTER();
+  if (!c || !p) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", c ? "p" : "c");
+  if (i >= c->np) TITOP_FAIL(TITOP_E_ARG, "parameter %zu of %zu", i, c->np);
+  *p = c->par[i];
+  return TITOP_OK;
+}
+
+titop_status titop_campaign_draw(const titop_campaign *c, uint64_t k, double *values, uint64_t *seed) {
+  TITOP_ENTER();
+  if (!c || !seed || (c->np && !values)) TITOP_FAIL(TITOP_E_NULL, "%s is NULL", !c ? "c" : !seed ? "seed" : "values");
+  for (size_t i = 0; i < c->np; i++) {
+    titop_status st = titop_param_sample(&c->par[i], c->seed, k, &values[i]);
+    if (st < 0) return st;
+  }
+  titop_rng r;
+  titop_rng_init(&r, c->seed, k, NOISE_STREAM);
+  *seed = titop_rng_u64(&r) & SEED_BITS;
+  return TITOP_OK;
+}
+
+size_t titop_campaign_ncols(const titop_campaign *c) { return c ? c->ncol : 0; }
+
+const char *titop_campaign_column(const titop_campaign *c, size_t i) { return c && i < c->ncol ? c->col[i] : NULL; }
+
+int titop_campaign_column_sense(const titop_campaign *c, size_t i) { return c && i < c->ncol ? c->sense[i] : 0; }
+
+/* A mission run: the compliance table into metrics (columns of plan_columns). */
+static titop_status fly(const titop_campaign *c, const double *values, uint64_t seed, double *metrics) {
+  titop_mission *m = NULL;
+  char warn[NAME_MAX_LEN * 2] = "";
+  titop_status st = titop_mission_new(c->spec, c->sc, c->np, c->pname, values, &m), s2 = TITOP_OK;
+  if (st > 0) snprintf(warn, sizeof warn, "%s", titop_errmsg()); /* the next calls reset the message */
+  if (st >= 0 && c->ctl) s2 = titop_mission_set_controller(m, c->ctl, c->ctl_args);
+  if (st >= 0 && s2 >= 0 && c->have_method) {
+    titop_sim_method meth;
+    double step;
+    titop_sim_get_method(titop_mission_sim(m), &meth, &step, NULL, NULL);
+    s2 = titop_mission_set_method(m, c->method, c->step > 0.0 ? c->step : step);
+  }
+  if (st >= 0 && s2 >= 0) s2 = titop_mission_set_seed(m, seed);
+  if (st >= 0 && s2 >= 0) s2 = titop_mission_run(m);
+  if (st >= 0 && s2 != TITOP_OK && (s2 < 0 || st == TITOP_OK)) st = s2;
+  if (st >= 0) {
+    size_t j = 0, nrq = titop_mission_nreqs(m), nph = titop_scenario_nphases(c->sc);
+    int all = 1;
+    for (size_t i = 0; i < nrq; i++) {
+      titop_mission_result r;
+      titop_mission_get_result(m, i, &r);
+      metrics[j++] = r.evaluated ? r.value : NAN;
+      metrics[j++] = r.evaluated && r.pass;
+      all &= r.evaluated && r.pass;
+    }
+    for (size_t i = 0; i < nph; i++) {
+      double t0, t1;
+      titop_mission_phase_time(m, i, &t0, &t1);
+      metrics[j++] = t0;
+    }
+    metrics[j++] = titop_mission_science_time(m);
+    metrics[j] = all;
+  }
+  titop_mission_free(m);
+  if (st > 0 && warn[0]) return titop__err_set(st, "titop_mission_new", "%s", warn);
+  return st;
+}
+
+/* A linear run: the margins of each analysed phase (columns of plan_columns). */
+static titop_status margins(const titop_campaign *c, const double *values, double *metrics) {
+  size_t nph = titop_scenario_nphases(c->sc), nm = 0;
+  titop_mission_margin *mm = calloc(nph ? nph : 1, sizeof *mm);
+  if (!mm) TITOP_FAIL(TITOP_E_NOMEM, "margins");
+  titop_status st = analyse(c, values, mm, nph, &nm);
+  if (st >= 0 && nm != c->nlin)
+    st = TITOP_RAISE(TITOP_E_STATE, "%zu phases analysed, the nominal had %zu", nm, c->nlin);
+  int all = 1;
+  for (size_t i = 0; st >= 0 && i < nm; i++) {
+    const titop_mission_margin *r = &mm[i];
+    double gm = INFINITY, pm = INFINITY, al = INFINITY;
+    for (int a = 0; a < 3; a++) gm = fmin(gm, r->gm_db[a]), pm = fmin(pm, r->pm_deg[a]), al = fmin(al, r->alpha[a]);
+    double *o = metrics + 5 * i;
+    o[0] = r->stable, o[1] = r->stable ? gm : NAN, o[2] = r->stable ? pm : NAN, o[3] = r->stable ? al : NAN;
+    o[4] = r->stable ? r->multi_alpha : NAN;
+    all &= r->stable && gm >= MARGIN_GM_DB && pm >= MARGIN_PM_DEG;
+  }
+  if (st >= 0) metrics[5 * nm] = all;
+  free(mm);
+  return st;
+}
+
+titop_status titop_campaign_run(titop_campaign *c, uint64_t k, double *metrics, titop_status *run_status, char *msg,
+                                size_t cap) {
+  TITOP_ENTER();
+  if (!c || !metrics || !run_status || (cap && !msg))
+    TITOP_FAIL(TITOP_E_NULL, "%s is NULL", !c ? "c" : !metrics ? "metrics" : !run_status ? "run_status" : "msg");
+  for (size_t i = 0; i < c->ncol; i++) metrics[i] = NAN;
+  double *values = malloc((c->np ? c->np : 1) * sizeof *values);
+  if (!values) TITOP_FAIL(TITOP_E_NOMEM, "run %llu's values", (unsigned long long)k);
+  uint64_t seed = 0;
+  titop_status st = titop_campaign_draw(c, k, values, &seed);
+  if (st >= 0) st = c->kind == TITOP_CAMPAIGN_MISSION ? fly(c, values, seed, metrics) : margins(c, values, metrics);
+  free(values);
+  *run_status = st;
+  if (cap) snprintf(msg, cap, "%s", st == TITOP_OK ? "" : titop_errmsg());
+  if (st < 0)
+    for (size_t i = 0; i < c->ncol; i++) metrics[i] = NAN; /* a failed run gives no partial metrics */
+  return TITOP_OK;
+}
+
+titop_status titop_campaign_order_stat(size_t n, double p, double c, size_t *r) {
+  TITOP_ENTER();
+  if (!r) TITOP_FAIL(TITOP_E_NULL, "r is NULL");
+  if (!(p > 0.0 && p < 1.0) || !(c > 0.0 && c < 1.0))
+    TITOP_FAIL(TITOP_E_OUTOFRANGE, "p = %g, c = %g: expected both in (0, 1)", p, c);
+  /* X = runs at or above the p-quantile ~ Bin(n, q), q = 1 - p; tail(j) = P(X >= j), summed
+   * from j = n down: the first j with tail(j) >= c is the largest such r */
+  double q = 1.0 - p, lq = log(q), lp = log(p), ln1 = lgamma((double)n + 1.0), tail = 0.0;
+  *r = 0;
+  for (size_t j = n; j >= 1; j--) {
+    double lj = ln1 - lgamma((double)j + 1.0) - lgamma((double)(n - j) + 1.0) + (double)j * lq + (double)(n - j) * lp;
+    tail += exp(lj);
+    if (tail >= c) {
+      *r = j;
+      break;
+    }
+  }
+  return TITOP_OK;
+}
