@@ -127,7 +127,10 @@ typedef struct titop_mission_design {
 /* titop_mission_new -- the scenario's mission on the spacecraft of spec at parameter values.
  * Purpose:   the simulation (titop_sim_new with every non-ideal effect of the spec), the mode
  *            manager of the scenario, and the baseline controller of each phase designed for
- *            this spacecraft: the phase's `controller` in the spec's simulation.controllers
+ *            the nominal spacecraft -- the given values of the varying parameters (wheel speeds,
+ *            array angles: known at run time), the uncertain ones at their nominal: a law is
+ *            designed once and flies every dispersed spacecraft (docs/mission.md 5.3) --
+ *            from the phase's `controller` in the spec's simulation.controllers
  *            (type "pid": bandwidth, damping, integrator_time, rolloff, notches, gains[0] the
  *            FSM loop bandwidth), its sensors and actuators from the scenario.
  * Arguments: spec [in] (not kept); sc [in] (borrowed: it must outlive the mission); n, names,

@@ -292,6 +292,35 @@ void titop_mission_free(titop_mission *m) {
   free(m);
 }
 
+/* The spacecraft the baseline laws are designed for (docs/mission.md 5.3): the given values of the
+ * varying parameters (wheel speeds, array angles: known at run time), the uncertain ones at
+ * their nominal (a controller is designed once, then flies every dispersed spacecraft). *out
+ * NULL when no uncertain parameter is given: the flown spacecraft is the design's. */
+static titop_status design_sim(const titop_spec *spec, size_t n, const char *const *names, const double *values,
+                               titop_sim **out) {
+  titop_status st = TITOP_OK;
+  const char **dn = NULL;
+  double *dv = NULL;
+  size_t nd = 0, np = titop_spec_nparams(spec);
+  *out = NULL;
+  TITOP_TRY(titop__calloc(n + 1, sizeof *dn, &dn));
+  TITOP_TRY(titop__calloc(n + 1, sizeof *dv, &dv));
+  for (size_t i = 0; i < n; i++) {
+    int varying = 0;
+    for (size_t j = 0; j < np; j++) {
+      titop_param p;
+      if (titop_spec_get_param(spec, j, &p) == TITOP_OK && strcmp(p.name, names[i]) == 0)
+        varying = p.kind == TITOP_PARAM_VARYING;
+    }
+    if (varying) dn[nd] = names[i], dv[nd++] = values[i];
+  }
+  if (nd < n) TITOP_TRY(titop_sim_new(spec, nd, dn, dv, out));
+done:
+  free(dn);
+  free(dv);
+  return st;
+}
+
 titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc, size_t n, const char *const *names,
                                const double *values, titop_mission **out) {
   TITOP_ENTER();
@@ -301,6 +330,7 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
   titop_status st = TITOP_OK;
   titop_mission *m = NULL;
   unsigned char *is_thr = NULL;
+  titop_sim *dsim = NULL;
   double rate = 0.0;
   TITOP_TRY(titop__calloc(1, sizeof *m, &m));
   m->sc = sc;
@@ -350,7 +380,8 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
     }
   }
   titop__err_reset();
-  TITOP_TRY(mission__design(m->sim, is_thr, &m->design));
+  TITOP_TRY(design_sim(spec, n, names, values, &dsim));
+  TITOP_TRY(mission__design(dsim ? dsim : m->sim, is_thr, &m->design));
   TITOP_TRY(limits(m, spec));
   /* the laws, one rate */
   TITOP_TRY(titop__calloc(m->nph, sizeof *m->laws, &m->laws));
@@ -386,6 +417,7 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
   m = NULL;
 done:
   free(is_thr);
+  titop_sim_free(dsim);
   titop_mission_free(m);
   return st;
 }
