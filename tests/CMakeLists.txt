@@ -19,7 +19,7 @@ function(titop_add_test module concern)
 endfunction()
 
 # Every tests/<module>/test_<module>_<concern>.c is a test program (STYLE C7).
-foreach(module core lft elements assembly io fem analysis cli sim metrics mission)
+foreach(module core lft elements assembly io fem analysis cli sim metrics mission campaign)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_${module}_*.c)
   foreach(src ${test_sources})
     get_filename_component(stem ${src} NAME_WE)
