@@ -141,6 +141,14 @@ if(TITOP_SYSTEM_PYTHON)
   add_test(NAME cli.mission COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_mission.py)
   set_tests_properties(cli.mission PROPERTIES LABELS "cli;mission;interop" ENVIRONMENT "${mission_env}")
+  # campaigns (issue 10): engines, shards, resume, failures, rerun, quantile statements
+  set(campaign_env "${sim_env}")
+  if(TITOP_HAVE_MPI)
+    list(APPEND campaign_env "TITOP_HAVE_MPI=1")
+  endif()
+  add_test(NAME cli.campaign COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_campaign.py)
+  set_tests_properties(cli.campaign PROPERTIES LABELS "cli;campaign;interop" ENVIRONMENT "${campaign_env}")
   add_test(NAME cli.octave COMMAND ${TITOP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_octave.py
     $<TARGET_FILE:titop_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_octave)
   set_tests_properties(cli.octave PROPERTIES LABELS "cli;interop" SKIP_RETURN_CODE 77)

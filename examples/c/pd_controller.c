@@ -26,6 +26,8 @@
  *   wheel=CMD:AX,AY,AZ a wheel command (e.g. rw1.Tm) and its spin axis in the bus frame,
  *                      once per wheel (3 to 8 wheels)
  *   fail_at=T          (testing) return an error at t >= T;  nan_at=T  (testing) command NaN
+ *   abort_at=T         (testing) abort() the process at t >= T: a controller that crashes
+ *                      (`titop campaign` records the run as failed and goes on)
  *
  * Build: a shared module (CMake add_library(pd_controller MODULE ...)); it does not link with
  * libtitop. Run:
@@ -44,7 +46,7 @@
 #define NAMEW 64
 
 typedef struct pd {
-  double kp, kd, rate, fail_at, nan_at, mount[4];
+  double kp, kd, rate, fail_at, nan_at, abort_at, mount[4];
   int mission;
   size_t nw;
   double axis[MAXW][3];
@@ -87,7 +89,7 @@ int titop_controller_init(titop_controller_desc *d) {
   pd *c = calloc(1, sizeof *c);
   if (!c) return fail(d, "out of memory", NULL);
   d->state = c; /* freed by titop_controller_free, also after a failed init */
-  c->kp = 1.0, c->kd = 1.0, c->rate = 10.0, c->fail_at = INFINITY, c->nan_at = INFINITY;
+  c->kp = 1.0, c->kd = 1.0, c->rate = 10.0, c->fail_at = INFINITY, c->nan_at = INFINITY, c->abort_at = INFINITY;
   c->mount[0] = 1.0;
   c->desc = d;
   char str[NAMEW] = "STR", gyro[NAMEW] = "GYR";
@@ -104,7 +106,8 @@ int titop_controller_init(titop_controller_desc *d) {
     *eq = '\0';
     const char *key = tok, *val = eq + 1;
     double *num = strcmp(key, "kp") == 0 ? &c->kp : strcmp(key, "kd") == 0 ? &c->kd : strcmp(key, "rate") == 0 ? &c->rate
-                  : strcmp(key, "fail_at") == 0 ? &c->fail_at : strcmp(key, "nan_at") == 0 ? &c->nan_at : NULL;
+                  : strcmp(key, "fail_at") == 0 ? &c->fail_at : strcmp(key, "nan_at") == 0 ? &c->nan_at
+                  : strcmp(key, "abort_at") == 0 ? &c->abort_at : NULL;
     if (num) {
       *num = strtod(val, &end);
       if (end == val || *end) bad = fail(d, "not a number", key);
@@ -182,6 +185,7 @@ int titop_controller_step(double t, size_t ny, const double *y, size_t nu, doubl
   for (int k = 0; k < 3; k++) tc[k] = -c->kp * 2.0 * sg * e[1 + k] - c->kd * (y[4 + k] - wr[k]);
   for (size_t i = 0; i < c->nw; i++) u[i] = c->pinv[i][0] * tc[0] + c->pinv[i][1] * tc[1] + c->pinv[i][2] * tc[2];
   if (t >= c->nan_at) u[0] = NAN;
+  if (t >= c->abort_at) abort();
   return 0;
 }
 

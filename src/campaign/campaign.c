@@ -20,7 +20,7 @@
 #define SEED_BITS UINT64_C(0x1fffffffffffff) /* 53 bits: exact in a double (the results table) */
 #define MARGIN_GM_DB 6.0                       /* the margins a linear run must meet (issue 9) */
 #define MARGIN_PM_DEG 30.0
-#define NAME_MAX_LEN 256
+#define NAME_MAX_LEN 256 /* a column name; twice this: a run's message */
 
 struct titop_campaign {
   const titop_spec *spec;
@@ -77,9 +77,12 @@ static titop_status plan_params(titop_campaign *c) {
 static titop_status analyse(const titop_campaign *c, const double *values, titop_mission_margin *out, size_t cap,
                             size_t *nout) {
   titop_mission *m = NULL;
+  char msg[NAME_MAX_LEN * 2] = "";
   titop_status st = titop_mission_new(c->spec, c->sc, c->np, c->pname, values, &m), s2;
   if (st >= 0 && (s2 = titop_mission_margins(m, c->spec, 0, 0, cap, out, nout)) != TITOP_OK) st = s2;
-  titop_mission_free(m);
+  if (st != TITOP_OK) snprintf(msg, sizeof msg, "%s", titop_errmsg());
+  titop_mission_free(m); /* may reset the message: the analysis's is restored */
+  if (st != TITOP_OK) return titop__err_set(st, "run", "%s", msg);
   return st;
 }
 
@@ -229,7 +232,11 @@ static titop_status fly(const titop_campaign *c, const double *values, uint64_t 
   }
   if (st >= 0 && s2 >= 0) s2 = titop_mission_set_seed(m, seed);
   if (st >= 0 && s2 >= 0) s2 = titop_mission_run(m);
-  if (st >= 0 && s2 != TITOP_OK && (s2 < 0 || st == TITOP_OK)) st = s2;
+  if (st >= 0 && s2 != TITOP_OK && (s2 < 0 || st == TITOP_OK)) {
+    st = s2;
+    snprintf(warn, sizeof warn, "%s", titop_errmsg());
+  }
+  if (st < 0 && !warn[0]) snprintf(warn, sizeof warn, "%s", titop_errmsg());
   if (st >= 0) {
     size_t j = 0, nrq = titop_mission_nreqs(m), nph = titop_scenario_nphases(c->sc);
     int all = 1;
@@ -248,8 +255,8 @@ static titop_status fly(const titop_campaign *c, const double *values, uint64_t 
     metrics[j++] = titop_mission_science_time(m);
     metrics[j] = all;
   }
-  titop_mission_free(m);
-  if (st > 0 && warn[0]) return titop__err_set(st, "titop_mission_new", "%s", warn);
+  titop_mission_free(m); /* may reset the message: the run's is restored */
+  if (st != TITOP_OK && warn[0]) return titop__err_set(st, "run", "%s", warn);
   return st;
 }
 

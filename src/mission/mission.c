@@ -501,6 +501,8 @@ titop_status titop_mission_run(titop_mission *m) {
     done += k;
     if (m->progress) m->progress(m->progress_user, titop_sim_time(m->sim), nsteps * m->step);
   }
+  char why[1024] = ""; /* the failure's message: the evaluation below resets it */
+  if (m->run_status < 0) snprintf(why, sizeof why, "%s", titop_errmsg());
   size_t np = m->nph, nr = titop_scenario_nreqs(m->sc);
   double tend;
   TITOP_TRY(titop__calloc(np, sizeof *m->pstart, &m->pstart));
@@ -530,7 +532,7 @@ titop_status titop_mission_run(titop_mission *m) {
     }
     if (ok) m->science = fmax(0.0, m->pend[last] - m->pstart[last] - lat);
   }
-  if (m->run_status < 0) return m->run_status;
+  if (m->run_status < 0) return titop__err_set(m->run_status, "titop_mission_run", "%s", why);
 done:
   return st;
 }
