@@ -17,6 +17,7 @@ packages=(
   python3-jsonschema                   # a third-party validator of the spec's JSON Schema (tests)
   octave octave-control                # a real client of the exports (interop tests)
   chromium                             # a real browser: headless screenshot of the mission report (tests)
+  libopenmpi-dev openmpi-bin           # MPI: `mpirun titop campaign` (the optional TITOP_MPI engine, on in CI)
 )
 
 missing=()

@@ -9,12 +9,12 @@ jobs=$(nproc 2>/dev/null || echo 2)
 export OPENBLAS_NUM_THREADS=1   # bit-identical reruns; tests are small
 
 echo "== normal build (build/)"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTITOP_WERROR=ON >/dev/null
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTITOP_WERROR=ON -DTITOP_MPI=ON >/dev/null
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 echo "== ASan + UBSan build (build-asan/)"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DTITOP_SANITIZE=ON -DTITOP_WERROR=ON -DTITOP_BUILD_BENCH=OFF >/dev/null
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DTITOP_SANITIZE=ON -DTITOP_WERROR=ON -DTITOP_BUILD_BENCH=OFF -DTITOP_MPI=ON >/dev/null
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"

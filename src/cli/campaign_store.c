@@ -33,6 +33,12 @@ static double now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static double cpu_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static char *dup_str(const char *s) {
   if (!s) return NULL;
   size_t n = strlen(s) + 1;
@@ -598,6 +604,7 @@ static void progress(camp_master *m, int final) {
 }
 
 int camp_master_record(camp_master *m, uint64_t k, char *text) {
+  double c0 = cpu_now();
   char path[PATH_MAX];
   snprintf(path, sizeof path, "%s/runs/run_%06llu.json", m->dir, (unsigned long long)k);
   camp_row r;
@@ -613,6 +620,7 @@ int camp_master_record(camp_master *m, uint64_t k, char *text) {
   m->ndone_here++;
   if (rc == CLI_OK && now() - m->last_table >= TABLE_WALL) rc = write_table(m);
   progress(m, 0);
+  m->record_cpu += cpu_now() - c0;
   return rc;
 }
 
@@ -778,6 +786,9 @@ int camp_master_finish(camp_master *m, int report) {
   int rc = write_table(m);
   if (rc == CLI_OK) rc = write_summary(m);
   if (m->ntodo) progress(m, 1);
+  if (m->ndone_here && !m->quiet)
+    fprintf(stderr, "titop %s: the master spent %.3g ms of CPU per run recorded\n", m->verb,
+            1e3 * m->record_cpu / (double)m->ndone_here);
   if (rc == CLI_OK && report) rc = cli_script(m->verb, "campaign_report.py", "TITOP_CAMPAIGN_REPORT_SCRIPT", m->dir);
   return rc;
 }

@@ -56,6 +56,7 @@ typedef struct camp_master {
   uint64_t next;             /* the next run index to consider */
   size_t nfail, ntodo, ndone_here; /* failures among the rows; runs this process must do; done so far */
   double t0, last_table, last_progress;
+  double record_cpu;         /* CPU seconds the master spent recording rows (the per-message cost) */
   int quiet;
 } camp_master;
 

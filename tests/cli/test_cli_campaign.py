@@ -261,3 +261,36 @@ def test_bad_input(tmp_path):
     open(f, "w").write(text)
     p = titop("campaign", "rerun", d, "--run", 7, check=2)
     assert "runs 0 to 2" in p.stderr
+
+
+def test_slurm_scripts(tmp_path):
+    """docs/cluster.md's batch scripts, run by bash as Slurm would (its environment variables; srun
+    played by mpirun): the array's slices merged and the MPI job give the serial table."""
+    scripts = os.path.join(ROOT, "scripts", "slurm")
+    serial = tmp_path / "serial"
+    campaign(serial, "-j", 1)
+    env = dict(os.environ, TITOP=CLI, SLURM_ARRAY_TASK_COUNT="3", SLURM_CPUS_PER_TASK="2")
+    out = tmp_path / "array"
+    for k in (1, 2, 3):
+        env["SLURM_ARRAY_TASK_ID"] = str(k)
+        p = subprocess.run(["bash", os.path.join(scripts, "campaign_array.sbatch"), SPEC, SCEN, "9", "5", str(out),
+                            "--quiet"], capture_output=True, text=True, env=env)
+        assert p.returncode == 0, p.stderr
+    p = subprocess.run(["bash", os.path.join(scripts, "campaign_merge.sbatch"), str(out)], capture_output=True,
+                       text=True, env=env)
+    assert p.returncode == 0, p.stderr
+    assert table(serial) == table(out / "merged")
+    p = subprocess.run(["bash", os.path.join(scripts, "campaign_array.sbatch"), SPEC], capture_output=True, text=True)
+    assert p.returncode == 2 and "usage" in p.stderr
+    if MPI:
+        fake = tmp_path / "bin"
+        fake.mkdir()
+        (fake / "srun").write_text("#!/bin/sh\nexec mpirun -np \"$SLURM_NTASKS\" --oversubscribe \"$@\"\n")
+        os.chmod(fake / "srun", 0o755)
+        env = dict(os.environ, TITOP=CLI, SLURM_NTASKS="3", PATH="%s:%s" % (fake, os.environ["PATH"]),
+                   OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_btl="self,vader")
+        env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + ":detect_leaks=0"
+        p = subprocess.run(["bash", os.path.join(scripts, "campaign_mpi.sbatch"), SPEC, SCEN, "9", "5",
+                            str(tmp_path / "mpi"), "--quiet", "--no-report"], capture_output=True, text=True, env=env)
+        assert p.returncode == 0, p.stderr
+        assert table(serial) == table(tmp_path / "mpi")
