@@ -18,26 +18,26 @@ export OPENBLAS_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CO
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# wall time of one campaign (s) and the master's CPU per run (ms), appended to $tmp/<name>.t
+# run NAME OPTS CMD...: wall time of one campaign (s) and the master's CPU per run (ms) into $tmp/NAME.t
 run() {
-  local name=$1
-  shift
-  local t0 t1
+  local name=$1 opts=$2
+  shift 2
+  local t0 t1 ms
   t0=$(date +%s.%N)
-  "$@" campaign "$spec" --scenario "$scen" -n "$n" --seed 1 -o "$tmp/$name" --no-report 2>"$tmp/$name.err" >/dev/null
+  # shellcheck disable=SC2086  # opts: the engine's words
+  "$@" campaign "$spec" --scenario "$scen" -n "$n" --seed 1 -o "$tmp/$name" --no-report $opts 2>"$tmp/$name.err" >/dev/null
   t1=$(date +%s.%N)
-  local ms
   ms=$(sed -n 's/.*spent \([0-9.e+-]*\) ms of CPU per run.*/\1/p' "$tmp/$name.err")
   echo "$t0 $t1 ${ms:-nan}" >"$tmp/$name.t"
   if [ "$name" != serial ]; then cmp -s "$tmp/serial/results.csv" "$tmp/$name/results.csv" ||
     { echo "bench_campaign: $name's table differs from the serial one" >&2; exit 1; }; fi
 }
 
-run serial "$titop" -j 1
-run forked2 "$titop" -j 2
+run serial "-j 1" "$titop"
+run forked2 "-j 2" "$titop"
 if command -v mpirun >/dev/null && ldd "$titop" | grep -q libmpi; then
-  run mpi2 mpirun -np 2 --oversubscribe "$titop"
-  run mpi3 mpirun -np 3 --oversubscribe "$titop"
+  run mpi2 "" mpirun -np 2 --oversubscribe "$titop"
+  run mpi3 "" mpirun -np 3 --oversubscribe "$titop"
 fi
 
 echo "# titop campaign engines: $n runs of $(basename "$spec") / $(basename "$scen"), $(nproc) cores"

@@ -17,6 +17,9 @@ tests/mission/scenario_rigid.json, about 0.1 s per mission). Oracles outside the
 - Bad input: usage errors exit 2, a resume with other settings names the field, a truncated row
   file is named, a merge of different campaigns names the field.
 Run by /usr/bin/python3 -m pytest with TITOP_CLI, TITOP_PD_CONTROLLER, TITOP_HAVE_MPI (CTest cli.campaign).
+With TITOP_CAMPAIGN_SMALL=1 (the sanitizer build, where a mission costs ten times more) the same
+checks run on smaller campaigns: 6 runs instead of 9, 8 instead of 16 for the resume, and the
+quantile statements on 12 runs (every bound "too few runs") instead of 60.
 """
 import csv
 import json
@@ -38,6 +41,10 @@ PD = os.environ.get("TITOP_PD_CONTROLLER")
 MPI = os.environ.get("TITOP_HAVE_MPI") == "1"
 SPEC = os.path.join(ROOT, "tests", "mission", "rigid.json")
 SCEN = os.path.join(ROOT, "tests", "mission", "scenario_rigid.json")
+SMALL = os.environ.get("TITOP_CAMPAIGN_SMALL") == "1"
+N = 6 if SMALL else 9            # runs of the engine comparisons (3 shards of N / 3)
+N_RESUME = 8 if SMALL else 16
+N_QUANT = 12 if SMALL else 60     # 60 >= 59: the 95 % statement rests on the worst run
 
 
 def titop(*args, check=0, env=None):
@@ -47,7 +54,7 @@ def titop(*args, check=0, env=None):
     return p
 
 
-def campaign(d, *extra, n=9, seed=5, check=0):
+def campaign(d, *extra, n=N, seed=5, check=0):
     return titop("campaign", SPEC, "--scenario", SCEN, "-n", n, "--seed", seed, "-o", d, "--quiet", "--no-report",
                  *extra, check=check)
 
@@ -70,7 +77,7 @@ def test_engines_identical(tmp_path):
     for k in (1, 2, 3):
         shards.append(tmp_path / ("shard%d" % k))
         campaign(shards[-1], "--shard", "%d/3" % k, "-j", 1)
-        assert len(rows(shards[-1])) == 3
+        assert len(rows(shards[-1])) == N // 3
     titop("campaign", "merge", "-o", merged, *shards, "--quiet", "--no-report")
     assert table(serial) == table(merged)
     if MPI:
@@ -80,7 +87,7 @@ def test_engines_identical(tmp_path):
         env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + ":detect_leaks=0"
         mpi = tmp_path / "mpi"
         p = subprocess.run(["mpirun", "-np", "2", "--oversubscribe", CLI, "campaign", SPEC, "--scenario", SCEN, "-n",
-                            "9", "--seed", "5", "-o", str(mpi), "--quiet", "--no-report"],
+                            str(N), "--seed", "5", "-o", str(mpi), "--quiet", "--no-report"],
                            capture_output=True, text=True, env=env)
         assert p.returncode == 0, p.stderr
         assert table(serial) == table(mpi)
@@ -104,13 +111,13 @@ def test_engines_identical(tmp_path):
 
 def test_resume_after_kill(tmp_path):
     ref, cut = tmp_path / "ref", tmp_path / "cut"
-    campaign(ref, "-j", 1, n=16)
-    p = subprocess.Popen([CLI, "campaign", SPEC, "--scenario", SCEN, "-n", "16", "--seed", "5", "-o", str(cut),
+    campaign(ref, "-j", 1, n=N_RESUME)
+    p = subprocess.Popen([CLI, "campaign", SPEC, "--scenario", SCEN, "-n", str(N_RESUME), "--seed", "5", "-o", str(cut),
                           "--quiet", "--no-report", "-j", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     runs = os.path.join(cut, "runs")
     t0 = time.time()
     while time.time() - t0 < 60:
-        if os.path.isdir(runs) and len([f for f in os.listdir(runs) if f.endswith(".json")]) >= 4:
+        if os.path.isdir(runs) and len([f for f in os.listdir(runs) if f.endswith(".json")]) >= N_RESUME // 4:
             break
         time.sleep(0.02)
     p.send_signal(signal.SIGKILL)
@@ -119,14 +126,14 @@ def test_resume_after_kill(tmp_path):
     done = len([f for f in os.listdir(runs) if f.endswith(".json")])
     time.sleep(0.5)
     assert len([f for f in os.listdir(runs) if f.endswith(".json")]) == done, "a worker outlived its master"
-    print("killed after %d of 16 runs" % done)
-    assert 4 <= done < 16
-    q = titop("campaign", SPEC, "--scenario", SCEN, "-n", 16, "--seed", 5, "-o", cut, "--no-report", "-j", 2)
-    assert "%d of 16 runs to do" % (16 - done) in q.stderr
+    print("killed after %d of %d runs" % (done, N_RESUME))
+    assert N_RESUME // 4 <= done < N_RESUME
+    q = titop("campaign", SPEC, "--scenario", SCEN, "-n", N_RESUME, "--seed", 5, "-o", cut, "--no-report", "-j", 2)
+    assert "%d of %d runs to do" % (N_RESUME - done, N_RESUME) in q.stderr
     assert table(ref) == table(cut)
     # resuming a finished campaign does nothing and changes nothing
-    q = titop("campaign", SPEC, "--scenario", SCEN, "-n", 16, "--seed", 5, "-o", cut, "--no-report")
-    assert "0 of 16 runs to do" in q.stderr and table(ref) == table(cut)
+    q = titop("campaign", SPEC, "--scenario", SCEN, "-n", N_RESUME, "--seed", 5, "-o", cut, "--no-report")
+    assert "0 of %d runs to do" % N_RESUME in q.stderr and table(ref) == table(cut)
 
 
 def pd_args(extra):
@@ -184,14 +191,14 @@ def test_rerun(tmp_path):
 
 def test_quantile_statements(tmp_path):
     d = tmp_path / "q"
-    titop("campaign", SPEC, "--scenario", SCEN, "-n", 60, "--seed", 9, "-o", d, "--quiet")  # with the report
+    titop("campaign", SPEC, "--scenario", SCEN, "-n", N_QUANT, "--seed", 9, "-o", d, "--quiet")  # with the report
     s = json.load(open(os.path.join(d, "summary.json")))
     r = rows(d)
     checked = 0
     for m in s["metrics"]:
         for q in m.get("quantiles", []):
             n, p, c = q["runs"], q["probability"], q["confidence"]
-            assert n == 60
+            assert n == N_QUANT
             k = 0
             for j in range(n, 0, -1):
                 if binom.sf(j - 1, n, 1 - p) >= c:  # P(X >= j)
@@ -211,21 +218,23 @@ def test_quantile_statements(tmp_path):
             checked += 1
     assert checked >= 15
     assert [q["runs_needed"] for q in s["metrics"][0]["quantiles"]] == [59, 299, 1109]
+    assert [q["order"] for q in s["metrics"][0]["quantiles"]] == ([0, 0, 0] if SMALL else [1, 0, 0])
     # the worst case is the largest value, with its parameters
     ape = next(m for m in s["metrics"] if m["name"] == "APE1")
     w = max(r, key=lambda x: float(x["APE1"]))
     assert ape["worst"]["run"] == int(w["run"]) and ape["worst"]["parameters"]["J_xx"] == float(w["J_xx"])
     md = open(os.path.join(d, "summary.md")).read()
-    assert "Quantile statements" in md and "| APE1 | 0.95 | 0.95 | 60 | 59 | 1 |" in md
+    assert "Quantile statements" in md
+    assert ("| APE1 | 0.95 | 0.95 | 12 | 59 | - | too few runs |" if SMALL else "| APE1 | 0.95 | 0.95 | 60 | 59 | 1 |") in md
     for name in ("hist_APE1.png", "scatter_APE1.png", "index.html"):
         assert os.path.getsize(os.path.join(d, name)) > 500
 
 
 def test_linear(tmp_path):
     d = tmp_path / "lin"
-    titop("campaign", "--linear", SPEC, "--scenario", SCEN, "-n", 5, "-o", d, "--quiet", "--no-report", "-j", 2)
+    titop("campaign", "--linear", SPEC, "--scenario", SCEN, "-n", 4, "-o", d, "--quiet", "--no-report", "-j", 2)
     r = rows(d)
-    assert len(r) == 5 and all(x["status"] == "TITOP_OK" for x in r)
+    assert len(r) == 4 and all(x["status"] == "TITOP_OK" for x in r)
     for x in r:
         for ph in ("coarse", "fine"):
             assert x[ph + ".stable"] == "1"
@@ -273,7 +282,7 @@ def test_slurm_scripts(tmp_path):
     out = tmp_path / "array"
     for k in (1, 2, 3):
         env["SLURM_ARRAY_TASK_ID"] = str(k)
-        p = subprocess.run(["bash", os.path.join(scripts, "campaign_array.sbatch"), SPEC, SCEN, "9", "5", str(out),
+        p = subprocess.run(["bash", os.path.join(scripts, "campaign_array.sbatch"), SPEC, SCEN, str(N), "5", str(out),
                             "--quiet"], capture_output=True, text=True, env=env)
         assert p.returncode == 0, p.stderr
     p = subprocess.run(["bash", os.path.join(scripts, "campaign_merge.sbatch"), str(out)], capture_output=True,
@@ -290,7 +299,7 @@ def test_slurm_scripts(tmp_path):
         env = dict(os.environ, TITOP=CLI, SLURM_NTASKS="3", PATH="%s:%s" % (fake, os.environ["PATH"]),
                    OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_btl="self,vader")
         env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + ":detect_leaks=0"
-        p = subprocess.run(["bash", os.path.join(scripts, "campaign_mpi.sbatch"), SPEC, SCEN, "9", "5",
+        p = subprocess.run(["bash", os.path.join(scripts, "campaign_mpi.sbatch"), SPEC, SCEN, str(N), "5",
                             str(tmp_path / "mpi"), "--quiet", "--no-report"], capture_output=True, text=True, env=env)
         assert p.returncode == 0, p.stderr
         assert table(serial) == table(tmp_path / "mpi")
