@@ -87,8 +87,7 @@ static int hash_file(const char *verb, const char *path, char out[17]) {
   return CLI_OK;
 }
 
-/* Write text to path atomically. */
-static int write_text(const char *verb, const char *path, const char *text) {
+int camp_write_text(const char *verb, const char *path, const char *text) {
   cli_afile f;
   int rc = cli_afile_open(verb, path, 1, &f);
   if (rc == CLI_OK) {
@@ -264,7 +263,7 @@ int camp_open(const char *verb, const camp_settings *s, titop_spec **spec, titop
 /* ---- rows ---------------------------------------------------------------------------------- */
 
 /* A number as JSON: finite values as numbers (round-trip digits), NaN as null, +-Inf as strings. */
-static cJSON *jnum(double v) {
+cJSON *camp_jnum(double v) {
   if (isfinite(v)) return cJSON_CreateNumber(v);
   return isnan(v) ? cJSON_CreateNull() : cJSON_CreateString(v > 0 ? "inf" : "-inf");
 }
@@ -290,9 +289,9 @@ char *camp_row_text(const titop_campaign *c, uint64_t k, uint64_t seed, const do
   for (size_t i = 0; i < np; i++) {
     titop_param q;
     titop_campaign_get_param(c, i, &q);
-    cJSON_AddItemToObject(po, q.name, jnum(param[i]));
+    cJSON_AddItemToObject(po, q.name, camp_jnum(param[i]));
   }
-  for (size_t i = 0; i < nc; i++) cJSON_AddItemToObject(mo, titop_campaign_column(c, i), jnum(metric ? metric[i] : NAN));
+  for (size_t i = 0; i < nc; i++) cJSON_AddItemToObject(mo, titop_campaign_column(c, i), camp_jnum(metric ? metric[i] : NAN));
   char *text = cJSON_Print(o);
   cJSON_Delete(o);
   return text;
@@ -459,7 +458,7 @@ int camp_master_open(camp_master *m, const char *verb, const char *dir, camp_set
     }
   } else if (rc == CLI_OK) {
     char *t = settings_json(&m->set);
-    rc = t ? write_text(verb, path, t) : cli_fail(verb, TITOP_E_NOMEM);
+    rc = t ? camp_write_text(verb, path, t) : cli_fail(verb, TITOP_E_NOMEM);
     free(t);
   }
   if (rc == CLI_OK) rc = camp_open(verb, &m->set, &m->spec, &m->sc, &m->c);
@@ -614,7 +613,7 @@ int camp_master_record(camp_master *m, uint64_t k, char *text) {
             (unsigned long long)k);
     rc = CLI_BAD_INPUT;
   }
-  if (rc == CLI_OK) rc = write_text(m->verb, path, text);
+  if (rc == CLI_OK) rc = camp_write_text(m->verb, path, text);
   if (rc == CLI_OK) rc = add_row(m, &r, path);
   camp_row_free(&r);
   m->ndone_here++;
@@ -645,146 +644,15 @@ int camp_master_merge(camp_master *m, size_t ndir, char **dirs) {
   for (size_t i = 0; rc == CLI_OK && i < m->nrow; i++) {
     char path[PATH_MAX];
     snprintf(path, sizeof path, "%s/runs/run_%06llu.json", m->dir, (unsigned long long)m->rows[i].run);
-    rc = write_text(m->verb, path, m->rows[i].text);
+    rc = camp_write_text(m->verb, path, m->rows[i].text);
   }
   m->ntodo = 0;
   return rc;
 }
 
-/* ---- the summary --------------------------------------------------------------------------- */
-
-static int cmp_dbl_desc(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x < y) - (x > y);
-}
-
-/* The quantile statements on column j's values over the rows that ran (and gave a number):
- * sense > 0, the r-th largest bounds the p-quantile from above; sense < 0, the r-th smallest
- * bounds the (1 - p)-quantile from below (a margin that p of the spacecraft exceed). */
-static cJSON *statements(const camp_master *m, size_t j, double bound, int sense) {
-  static const double P[3] = {0.95, 0.99, 0.9973};
-  const double conf = 0.95;
-  double *v = malloc((m->nrow ? m->nrow : 1) * sizeof *v);
-  size_t n = 0;
-  for (size_t r = 0; v && r < m->nrow; r++)
-    if (m->rows[r].code >= 0 && !isnan(m->rows[r].metric[j])) v[n++] = sense * m->rows[r].metric[j];
-  cJSON *a = cJSON_CreateArray();
-  if (!v) return a;
-  qsort(v, n, sizeof *v, cmp_dbl_desc); /* worst first */
-  for (int i = 0; i < 3; i++) {
-    size_t rk = 0, need = 0;
-    titop_campaign_order_stat(n, P[i], conf, &rk);
-    titop_metrics_wilks_runs(P[i], conf, &need);
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "probability", P[i]);
-    cJSON_AddNumberToObject(o, "confidence", conf);
-    cJSON_AddNumberToObject(o, "runs", (double)n);
-    cJSON_AddNumberToObject(o, "runs_needed", (double)need);
-    cJSON_AddNumberToObject(o, "order", (double)rk);
-    cJSON_AddStringToObject(o, "side", sense > 0 ? "upper" : "lower");
-    cJSON_AddItemToObject(o, "bound", rk ? jnum(sense * v[rk - 1]) : cJSON_CreateNull());
-    if (isfinite(bound)) cJSON_AddItemToObject(o, "met", rk ? cJSON_CreateBool(v[rk - 1] <= bound) : cJSON_CreateNull());
-    cJSON_AddItemToArray(a, o);
-  }
-  free(v);
-  return a;
-}
-
-static cJSON *params_of(const camp_master *m, const camp_row *w) {
-  cJSON *o = cJSON_CreateObject();
-  for (size_t i = 0; i < titop_campaign_nparams(m->c); i++) {
-    titop_param q;
-    titop_campaign_get_param(m->c, i, &q);
-    cJSON_AddItemToObject(o, q.name, jnum(w->param[i]));
-  }
-  return o;
-}
-
-/* The requirement bound of column j (a mission campaign's requirement value), else NaN. */
-static double column_bound(const camp_master *m, size_t j) {
-  size_t i;
-  titop_scenario_req q;
-  if (m->set.linear || titop_scenario_find_req(m->sc, titop_campaign_column(m->c, j), &i) != TITOP_OK) return NAN;
-  titop_scenario_get_req(m->sc, i, &q);
-  return q.bound;
-}
-
-static int write_summary(camp_master *m) {
-  size_t nc = titop_campaign_ncols(m->c), nok = 0, npass = 0;
-  cJSON *root = cJSON_CreateObject(), *cols = cJSON_CreateArray(), *fails = cJSON_CreateArray();
-  cJSON_AddStringToObject(root, "kind", m->set.linear ? "linear" : "mission");
-  cJSON_AddStringToObject(root, "spec", m->set.spec);
-  cJSON_AddStringToObject(root, "scenario", m->set.scenario);
-  cJSON_AddNumberToObject(root, "seed", (double)m->set.seed);
-  cJSON_AddNumberToObject(root, "runs_planned", (double)m->set.n);
-  cJSON_AddNumberToObject(root, "runs_done", (double)m->nrow);
-  for (size_t r = 0; r < m->nrow; r++) {
-    const camp_row *w = &m->rows[r];
-    if (w->code < 0) {
-      cJSON *o = cJSON_CreateObject();
-      cJSON_AddNumberToObject(o, "run", (double)w->run);
-      cJSON_AddNumberToObject(o, "seed", (double)w->seed);
-      cJSON_AddStringToObject(o, "status", titop_status_name((titop_status)w->code));
-      cJSON_AddStringToObject(o, "message", w->message);
-      cJSON_AddItemToObject(o, "parameters", params_of(m, w));
-      cJSON_AddItemToArray(fails, o);
-    } else {
-      nok++;
-      npass += w->metric[nc - 1] == 1.0; /* all_pass is the last column */
-    }
-  }
-  cJSON_AddNumberToObject(root, "runs_failed", (double)(m->nrow - nok));
-  cJSON_AddNumberToObject(root, "runs_all_pass", (double)npass);
-  for (size_t j = 0; j < nc; j++) {
-    const char *name = titop_campaign_column(m->c, j);
-    size_t len = strlen(name);
-    if (len > 5 && strcmp(name + len - 5, ".pass") == 0) continue; /* summarised with their value */
-    double bound = column_bound(m, j), lo = INFINITY, hi = -INFINITY, sum = 0.0;
-    size_t n = 0, iw = SIZE_MAX, ib = SIZE_MAX, npj = 0;
-    for (size_t r = 0; r < m->nrow; r++) {
-      double x = m->rows[r].metric[j];
-      if (m->rows[r].code < 0 || isnan(x)) continue;
-      n++, sum += x;
-      if (x > hi) hi = x, iw = r;
-      if (x < lo) lo = x, ib = r;
-      npj += isfinite(bound) && x <= bound;
-    }
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "name", name);
-    cJSON_AddNumberToObject(o, "runs", (double)n);
-    cJSON_AddItemToObject(o, "min", n ? jnum(lo) : cJSON_CreateNull());
-    cJSON_AddItemToObject(o, "max", n ? jnum(hi) : cJSON_CreateNull());
-    cJSON_AddItemToObject(o, "mean", n ? jnum(sum / (double)n) : cJSON_CreateNull());
-    if (isfinite(bound)) {
-      cJSON_AddNumberToObject(o, "bound", bound);
-      cJSON_AddNumberToObject(o, "runs_pass", (double)npj);
-    }
-    int sense = titop_campaign_column_sense(m->c, j); /* the worst case: the largest or the smallest */
-    size_t wr = sense > 0 ? iw : sense < 0 ? ib : SIZE_MAX;
-    if (wr != SIZE_MAX) {
-      cJSON *wo = cJSON_AddObjectToObject(o, "worst");
-      cJSON_AddNumberToObject(wo, "run", (double)m->rows[wr].run);
-      cJSON_AddNumberToObject(wo, "seed", (double)m->rows[wr].seed);
-      cJSON_AddItemToObject(wo, "value", jnum(m->rows[wr].metric[j]));
-      cJSON_AddItemToObject(wo, "parameters", params_of(m, &m->rows[wr]));
-    }
-    if (sense && strcmp(name, "all_pass") != 0) cJSON_AddItemToObject(o, "quantiles", statements(m, j, bound, sense));
-    cJSON_AddItemToArray(cols, o);
-  }
-  cJSON_AddItemToObject(root, "metrics", cols);
-  cJSON_AddItemToObject(root, "failures", fails);
-  char *text = cJSON_Print(root), path[PATH_MAX];
-  cJSON_Delete(root);
-  if (!text) return cli_fail(m->verb, TITOP_E_NOMEM);
-  snprintf(path, sizeof path, "%s/summary.json", m->dir);
-  int rc = write_text(m->verb, path, text);
-  free(text);
-  return rc;
-}
-
 int camp_master_finish(camp_master *m, int report) {
   int rc = write_table(m);
-  if (rc == CLI_OK) rc = write_summary(m);
+  if (rc == CLI_OK) rc = camp_write_summary(m);
   if (m->ntodo) progress(m, 1);
   if (m->ndone_here && !m->quiet)
     fprintf(stderr, "titop %s: the master spent %.3g ms of CPU per run recorded\n", m->verb,

@@ -1,5 +1,5 @@
 /* cli_campaign.h -- the pieces of `titop campaign` (docs/campaign.md): the campaign directory
- * (settings, one file per run, the results table, the summary: campaign_store.c) and the
+ * (settings, one file per run, the results table: campaign_store.c; the summary: campaign_summary.c) and the
  * engines that hand runs to workers (in-process, forked processes, MPI ranks: campaign_sched.c).
  *
  * The directory DIR of a campaign:
@@ -93,6 +93,16 @@ int camp_master_record(camp_master *m, uint64_t k, char *text);
 int camp_master_finish(camp_master *m, int report);
 /* Merge directories into m (already opened on the output): their rows, checked. */
 int camp_master_merge(camp_master *m, size_t ndir, char **dirs);
+
+/* A number as JSON: finite values as numbers (round-trip digits), NaN as null, +-Inf as "inf"/"-inf". */
+struct cJSON *camp_jnum(double v);
+/* Write text to path atomically. CLI_OK or CLI_BAD_INPUT (message printed). */
+int camp_write_text(const char *verb, const char *path, const char *text);
+
+/* ---- campaign_summary.c ----------------------------------------------------------------- */
+
+/* DIR/summary.json from the rows done. CLI_OK or CLI_BAD_INPUT. */
+int camp_write_summary(camp_master *m);
 
 /* ---- campaign_sched.c ------------------------------------------------------------------- */
 
