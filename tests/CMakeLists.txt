@@ -152,6 +152,12 @@ if(TITOP_SYSTEM_PYTHON)
   add_test(NAME cli.campaign COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_campaign.py)
   set_tests_properties(cli.campaign PROPERTIES LABELS "cli;campaign;interop" ENVIRONMENT "${campaign_env}")
+  # issue 9's verification campaign: the SPCM nominal and 50 dispersed missions, an hour on two
+  # cores: label `long`, left out of scripts/run_tests.sh (ctest -LE long); ctest -L long runs it
+  add_test(NAME mission.spcm_campaign COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_spcm_campaign.py)
+  set_tests_properties(mission.spcm_campaign PROPERTIES LABELS "long;mission;campaign" TIMEOUT 14400
+    ENVIRONMENT "${sim_env};TITOP_SPCM_CAMPAIGN_DIR=${CMAKE_BINARY_DIR}/spcm_campaign")
   add_test(NAME cli.octave COMMAND ${TITOP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_octave.py
     $<TARGET_FILE:titop_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_octave)
   set_tests_properties(cli.octave PROPERTIES LABELS "cli;interop" SKIP_RETURN_CODE 77)
