@@ -4,7 +4,8 @@
  * torque, with the analysis toolkit (titop_margins_disk, Seiler, Packard and Gahinet 2020).
  *
  * Plant P(s): the LFT at the sample (its minimal realisation: the modes the loop does not see,
- * such as the wheels' null-space momentum and the translation, are removed), inputs the wheels' motor torques through the allocation
+ * such as the wheels' null-space momentum and the translation, are removed; the quasi-static
+ * modes on their own scale, plant()), inputs the wheels' motor torques through the allocation
  * (T -> Tm = -A^+ T: body torques), outputs the phase's attitude sensor (STR.thx/y/z, sensor
  * axes; with a LOS sensor FGS.thx/y the x, y errors through G_los^-1 and z from the integrated
  * gyro rate, as the law estimates them) and rate sensor. Controller
@@ -24,6 +25,7 @@
 #include "mission_internal.h"
 #include "titop/lft.h"
 #include "titop/margins.h"
+#include "titop/modred.h"
 #include "titop/channels.h"
 #include "titop/spec.h"
 
@@ -34,6 +36,15 @@
 #define NGRID 600
 #define GRID_LO 1e-4 /* rad/s */
 #define GRID_HI 1e4  /* rad/s */
+/* The plant's reduction (plant()): one tolerance for the whole free-floating model is either too
+ * loose or too tight: at 1e-6 relative it cut part of a sloshing mode's coupling on a sampled
+ * SPCM (its closed-loop pole moved to +1.1e-3 + 0.162j, stable in the unreduced model), and below
+ * 1e-7 it left quasi-static modes at |s| < 1e-7 that the stability test calls unstable. So the
+ * modes below SLOW_W (the rigid body, the drifts: nothing physical of the loop is that slow, the
+ * lowest closed-loop pole being the integrator's 1 / T_i) are reduced on their own scale at
+ * SLOW_TOL, the rest at the default tolerance (round-off). */
+#define SLOW_W 1e-5   /* rad/s */
+#define SLOW_TOL 1e-6 /* relative to the slow part */
 
 /* A SISO section in state space (at most 2 states). */
 typedef struct sec {
@@ -61,6 +72,45 @@ static void series(size_t *n, double *A, double *B, double *C, double *D, const 
   memcpy(A, An, N * N * sizeof *A);
   memcpy(B, Bn, N * sizeof *B);
   memcpy(C, Cn, N * sizeof *C);
+}
+
+/* *out = the plant for the margins: P minimal at round-off, then its modes with |s| <= SLOW_W
+ * (titop_modred_modal's block-diagonal split, P = P_slow + P_fast) made minimal at SLOW_TOL. */
+static titop_status plant(const titop_ss *P, titop_ss **out) {
+  titop_status st = TITOP_OK;
+  titop_ss *Pr = NULL, *Ps = NULL, *Pf = NULL, *Psm = NULL;
+  double *A = NULL, *B = NULL, *C = NULL, *D = NULL;
+  titop_mat a1, b1, c1, d1, a2, b2, c2, d2;
+  size_t n1, n2, n, nu, ny;
+  TITOP_TRY(titop_ss_minreal(P, 0.0, &Pr, NULL));
+  TITOP_TRY(titop_modred_modal(Pr, 0.0, SLOW_W, 0, &Ps));
+  TITOP_TRY(titop_modred_modal(Pr, nextafter(SLOW_W, INFINITY), INFINITY, 0, &Pf));
+  TITOP_TRY(titop_ss_minreal(Ps, SLOW_TOL, &Psm, NULL));
+  TITOP_TRY(titop_ss_get_abcd(Psm, &a1, &b1, &c1, &d1));
+  TITOP_TRY(titop_ss_get_abcd(Pf, &a2, &b2, &c2, &d2));
+  n1 = a1.rows, n2 = a2.rows, n = n1 + n2, nu = b2.cols, ny = c2.rows;
+  TITOP_TRY(titop__calloc(n * n + 1, sizeof *A, &A));
+  TITOP_TRY(titop__calloc(n * nu + 1, sizeof *B, &B));
+  TITOP_TRY(titop__calloc(ny * n + 1, sizeof *C, &C));
+  TITOP_TRY(titop__calloc(ny * nu + 1, sizeof *D, &D));
+  for (size_t j = 0; j < n1; j++) /* [A_s 0; 0 A_f], [B_s; B_f], [C_s C_f], D once */
+    for (size_t i = 0; i < n1; i++) A[i + n * j] = a1.data[i + a1.ld * j];
+  for (size_t j = 0; j < n2; j++)
+    for (size_t i = 0; i < n2; i++) A[n1 + i + n * (n1 + j)] = a2.data[i + a2.ld * j];
+  for (size_t j = 0; j < nu; j++) {
+    for (size_t i = 0; i < n1; i++) B[i + n * j] = b1.data[i + b1.ld * j];
+    for (size_t i = 0; i < n2; i++) B[n1 + i + n * j] = b2.data[i + b2.ld * j];
+    for (size_t i = 0; i < ny; i++) D[i + ny * j] = d2.data[i + d2.ld * j];
+  }
+  for (size_t i = 0; i < ny; i++) {
+    for (size_t j = 0; j < n1; j++) C[i + ny * j] = c1.data[i + c1.ld * j];
+    for (size_t j = 0; j < n2; j++) C[i + ny * (n1 + j)] = c2.data[i + c2.ld * j];
+  }
+  st = titop_ss_new(n, nu, ny, A, B, C, D, out);
+done:
+  titop_ss_free(Pr), titop_ss_free(Ps), titop_ss_free(Pf), titop_ss_free(Psm);
+  free(A), free(B), free(C), free(D);
+  return st;
 }
 
 /* The per-axis filter chain of law l: roll-off, notches, the hold's delay. */
@@ -203,11 +253,9 @@ titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spe
         st = titop_lft_eval_values(pl, vals, &P);
       }
       if (st < 0) goto done;
-      /* the wheel speeds' null space, translations, the wheels' angles: not in the loop (relative
-       * tolerance 1e-6: below it the free-floating SPCM keeps modes at |s| < 1e-12 that the
-       * stability test of titop_margins_disk calls unstable) */
+      /* the wheel speeds' null space, translations, the wheels' angles: not in the loop (plant()) */
       titop_ss *Pm = NULL;
-      TITOP_TRY(titop_ss_minreal(P, 1e-6, &Pm, NULL));
+      TITOP_TRY(plant(P, &Pm));
       titop_ss_free(P);
       P = Pm;
       st = titop_margins_disk(P, K, TITOP_LOOP_INPUT, 0.0, NGRID, grid, loops, &multi, NULL, NULL);
