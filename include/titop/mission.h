@@ -129,7 +129,7 @@ typedef struct titop_mission_design {
  *            manager of the scenario, and the baseline controller of each phase designed for
  *            this spacecraft: the phase's `controller` in the spec's simulation.controllers
  *            (type "pid": bandwidth, damping, integrator_time, rolloff, notches, gains[0] the
- *            FSM loop bandwidth), its sensors and actuators from the scenario.
+ *            FSM loop bandwidth, gains[1] its PI zero), its sensors and actuators from the scenario.
  * Arguments: spec [in] (not kept); sc [in] (borrowed: it must outlive the mission); n, names,
  *            values [in] parameter values as titop_sim_new; out [out].
  * Returns:   TITOP_OK; the errors of titop_sim_new; TITOP_E_UNKNOWN_NAME (a phase's controller

@@ -17,7 +17,8 @@
  *                      (NNLS: couples, no net force), each thrust through an impulse modulator
  *                      (a pulse when the impulse asked for since the last one reaches the impulse
  *                      bit, so small torques are delivered on average instead of lost) [ctl-mod];
- *                      FSM: an integrator on the measured LOS.
+ *                      FSM: a PI-integrator on the measured LOS (gains[0] w_f the loop
+ *                      bandwidth, gains[1] w_i the PI zero) [ctl-fsm].
  * The laws see exactly what a user controller sees: the named outputs of the mission (sensors,
  * the reference channels mission.*) and write named commands. */
 #include <math.h>
@@ -150,13 +151,17 @@ titop_status ctl__baseline_step(ctl_baseline *c, size_t phase, double t, const d
     if (st < 0) return st;
   }
   if (l->use_fsm && d->nf == 2 && l->ylos != SIZE_MAX && (l->ylosv == SIZE_MAX || y[l->ylosv] > 0.5)) {
-    /* integrator on the measured LOS: fsm <- fsm - w_f ts G_fsm^-1 LOS */
+    /* [ctl-fsm] PI-integrator on the measured LOS, e = -G_fsm^-1 LOS: I <- I + ts e,
+     * fsm <- fsm + w_f ts (e + w_i I) (w_i = 0: the pure integrator fsm <- fsm + w_f ts e) */
     const double *G = d->Gfsm;
     double det = G[0] * G[3] - G[2] * G[1], k = l->wfsm * l->ts;
     if (fabs(det) > 0.0) {
       double s0 = y[l->ylos], s1 = y[l->ylos + 1];
-      c->fsm[0] -= k * (G[3] * s0 - G[2] * s1) / det;
-      c->fsm[1] -= k * (-G[1] * s0 + G[0] * s1) / det;
+      double ef[2] = {-(G[3] * s0 - G[2] * s1) / det, -(-G[1] * s0 + G[0] * s1) / det};
+      for (int a = 0; a < 2; a++) {
+        if (l->wfsmi > 0.0) c->fsmi[a] += l->ts * ef[a];
+        c->fsm[a] += k * (ef[a] + l->wfsmi * c->fsmi[a]);
+      }
     }
     u[d->fu[0]] = c->fsm[0];
     u[d->fu[1]] = c->fsm[1];

@@ -214,12 +214,13 @@ static titop_status make_law(titop_mission *m, const titop_spec *spec, size_t i,
     l->nnotch++;
   }
   const cJSON *g = spec__field(c, "gains");
-  l->wfsm = 0.0;
-  if (cJSON_GetArraySize(g) > 0) {
+  l->wfsm = l->wfsmi = 0.0; /* gains[0]: the FSM loop bandwidth, gains[1]: its PI zero (rad/s) */
+  for (int k = 0; k < 2 && k < cJSON_GetArraySize(g); k++) {
     spec_path q = p;
     spec__path_key(&q, "gains");
-    spec__path_index(&q, 0);
-    if ((st = spec__num(spec, cJSON_GetArrayItem(g, 0), &q, &l->wfsm)) < 0) return st;
+    spec__path_index(&q, (size_t)k);
+    if ((st = spec__num(spec, cJSON_GetArrayItem(g, k), &q, k ? &l->wfsmi : &l->wfsm)) < 0) return st;
+    if ((k ? l->wfsmi : l->wfsm) < 0.0) return spec__fail(spec, &q, TITOP_E_SPEC, "an FSM gain must be >= 0");
   }
   /* sensors: an attitude quaternion (<s>.q0), a rate (<s>.wx), a line of sight (<s>.thx, <s>.valid) */
   l->yq = l->yw = l->ylos = l->ylosv = SIZE_MAX;

@@ -80,6 +80,7 @@ typedef struct ctl_law {
   double ts;                    /* the controller period, s */
   double wc, zeta, ti;          /* bandwidth (rad/s), damping, integrator time (s, 0: none) */
   double rolloff, wfsm;         /* roll-off frequency (rad/s, 0: none); FSM loop bandwidth (rad/s) */
+  double wfsmi;                 /* the FSM loop's PI zero (rad/s, 0: a pure integrator) */
   size_t nnotch;
   double notch[CTL_MAXNOTCH];
   size_t yq, yw, ylos, ylosv;   /* first output of the attitude sensor (quaternion), rate sensor,
@@ -98,7 +99,7 @@ typedef struct ctl_baseline {
   int started;
   double qest[4];               /* attitude estimate (body -> inertial) */
   double integ[3], tfb[3];      /* error integral; the filtered feedback torque (hand-over) */
-  double fsm[2];                /* the FSM command */
+  double fsm[2], fsmi[2];       /* the FSM command; the integral of its error (PI zero) */
   double thr_acc[CTL_MAXTHR];   /* impulse asked for and not yet delivered, N s (the modulator) */
   double work[(CTL_MAXTHR + 2) * 6 + CTL_MAXTHR * (CTL_MAXTHR + 3)];
   size_t iwork[CTL_MAXTHR];

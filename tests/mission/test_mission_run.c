@@ -19,7 +19,7 @@
  *     1 / sup_w |S(jw) - 1/2| (balanced disk, Seiler et al. 2020 eq. 7) with S = 1 / (1 + L),
  *     L(s) = (J_aa / J_eff,a) (k_p + k_d s + k_i / s) (1 - s ts/4) / ((1 + s ts/4) s^2), evaluated
  *     here on a dense grid refined by golden section (no state space, no titop).
- *  6. bad input: each error names its culprit. */
+ *  6. bad input: each error names its culprit (a negative FSM gain: gains[1]). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -345,6 +345,8 @@ static void test_errors(void **state) {
          scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "one rate");
   expect("\"thr\": {\"rate\": 10, \"bandwidth\": -1}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2}",
          scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "bandwidth");
+  expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2, \"gains\": [3, -1]}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "gains[1]");
   fixture f;
   if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2)) < 0)
     fail_msg("%s", titop_errmsg());
