@@ -157,10 +157,13 @@ titop_status ctl__baseline_step(ctl_baseline *c, size_t phase, double t, const d
     double det = G[0] * G[3] - G[2] * G[1], k = l->wfsm * l->ts;
     if (fabs(det) > 0.0) {
       double s0 = y[l->ylos], s1 = y[l->ylos + 1];
-      double ef[2] = {-(G[3] * s0 - G[2] * s1) / det, -(-G[1] * s0 + G[0] * s1) / det};
+      double n[2] = {G[3] * s0 - G[2] * s1, -G[1] * s0 + G[0] * s1}; /* e = -n / det */
       for (int a = 0; a < 2; a++) {
-        if (l->wfsmi > 0.0) c->fsmi[a] += l->ts * ef[a];
-        c->fsm[a] += k * (ef[a] + l->wfsmi * c->fsmi[a]);
+        c->fsm[a] -= k * n[a] / det;
+        if (l->wfsmi > 0.0) { /* the PI zero: the pure integrator's arithmetic is kept without it */
+          c->fsmi[a] -= l->ts * n[a] / det;
+          c->fsm[a] += k * l->wfsmi * c->fsmi[a];
+        }
       }
     }
     u[d->fu[0]] = c->fsm[0];
