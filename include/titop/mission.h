@@ -132,7 +132,7 @@ typedef struct titop_mission_design {
  *            designed once and flies every dispersed spacecraft (docs/mission.md 5.3) --
  *            from the phase's `controller` in the spec's simulation.controllers
  *            (type "pid": bandwidth, damping, integrator_time, rolloff, notches, gains[0] the
- *            FSM loop bandwidth), its sensors and actuators from the scenario.
+ *            FSM loop bandwidth, gains[1] its PI zero), its sensors and actuators from the scenario.
  * Arguments: spec [in] (not kept); sc [in] (borrowed: it must outlive the mission); n, names,
  *            values [in] parameter values as titop_sim_new; out [out].
  * Returns:   TITOP_OK; the errors of titop_sim_new; TITOP_E_UNKNOWN_NAME (a phase's controller
