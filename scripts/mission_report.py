@@ -211,13 +211,22 @@ def main(argv):
         worst = min(xs, key=lambda x: (x["stable"], x["disk_alpha"] or 0.0))
         ok = all(x["meets_6db_30deg"] for x in xs)
         mrows.append([ph, "%d" % (len(xs) - 1), fmt(nom["gain_margin_db"], "%.1f"), fmt(nom["phase_margin_deg"], "%.1f"),
-                      fmt(nom["disk_alpha"], "%.3f"), fmt(worst["gain_margin_db"], "%.1f"),
+                      fmt(nom["disk_alpha"], "%.3f"), fmt(nom.get("classical_gm_down_db"), "%+.1f"),
+                      fmt(nom.get("classical_gm_up_db"), "%+.1f"), fmt(nom.get("classical_pm_deg"), "%.1f"),
+                      fmt(nom.get("delay_margin_s"), "%.3g"), fmt(worst["gain_margin_db"], "%.1f"),
                       fmt(worst["phase_margin_deg"], "%.1f"), fmt(worst["disk_alpha"], "%.3f"),
-                      "%d" % worst["sample"], "yes" if ok else "NO"])
-    mhead = ["phase", "samples", "GM nominal [dB]", "PM nominal [deg]", "disk alpha nominal", "GM worst [dB]",
-             "PM worst [deg]", "disk alpha worst", "worst sample", ">= 6 dB, 30 deg"]
+                      fmt(worst.get("classical_gm_down_db"), "%+.1f"), fmt(worst.get("classical_gm_up_db"), "%+.1f"),
+                      fmt(worst.get("classical_pm_deg"), "%.1f"), "%d" % worst["sample"], "yes" if ok else "NO"])
+    mhead = ["phase", "samples", "disk GM nominal [dB]", "disk PM nominal [deg]", "disk alpha nominal",
+             "GM- nominal [dB]", "GM+ nominal [dB]", "PM nominal [deg]", "DM nominal [s]", "disk GM worst [dB]",
+             "disk PM worst [deg]", "disk alpha worst", "GM- worst [dB]", "GM+ worst [dB]", "PM worst [deg]",
+             "worst sample", ">= 6 dB, 30 deg (disk)"]
+    mnote = ("Loop-at-a-time per body axis (the other two closed), the worst axis shown. Disk-based (balanced) "
+             "gain and phase margins bound the classical ones from below: GM+ >= disk GM, -GM- >= disk GM, "
+             "PM >= disk PM. GM-/GM+: the classical gain-reduction and gain-increase margins at the phase "
+             "crossings nearest 1; PM, DM: the classical phase and delay margins (titop_margins_siso).")
     if mrows:
-        md += ["", "## Controller margins (disk-based, loop-at-a-time, on the LFT)", "",
+        md += ["", "## Controller margins (disk-based and classical, loop-at-a-time, on the LFT)", "", mnote, "",
                "| " + " | ".join(mhead) + " |", "|" + "---|" * len(mhead)]
         md += ["| " + " | ".join(r) + " |" for r in mrows]
     md += ["", "## Plots", ""] + ["### %s\n\n![%s](%s)\n" % (t, t, f) for f, t in PLOTS]
@@ -239,8 +248,8 @@ def main(argv):
     h += ["</table>", "<h2>Phases</h2><table><tr><th>phase</th><th>controller</th><th>start [s]</th><th>end [s]</th></tr>"]
     h += ["<tr>" + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>" for r in prow]
     if mrows:
-        h += ["</table>", "<h2>Controller margins (disk-based, loop-at-a-time, on the LFT)</h2><table id=\"margins\"><tr>" +
-              "".join("<th>%s</th>" % e(x) for x in mhead) + "</tr>"]
+        h += ["</table>", "<h2>Controller margins (disk-based and classical, loop-at-a-time, on the LFT)</h2>",
+              "<p>%s</p><table id=\"margins\"><tr>" % e(mnote) + "".join("<th>%s</th>" % e(x) for x in mhead) + "</tr>"]
         h += ["<tr>" + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>" for r in mrows]
     h += ["</table>", "<h2>Plots</h2>"]
     h += ["<h3>%s</h3><img src=\"%s\" alt=\"%s\">" % (e(t), e(f), e(t)) for f, t in PLOTS]

@@ -24,7 +24,7 @@
  *   titop_mission_history(M, &data, &nrow, &n)       the mission channels (names: titop_mission_channel)
  *   titop_mission_nreqs(M), titop_mission_get_result(M, i, &r)   compliance of each requirement
  *   titop_mission_get_design(M, &d)                  what the baseline laws know of the spacecraft
- *   titop_mission_margins(M, spec, n, seed, cap, out, &nout)   disk margins of the laws on the LFT
+ *   titop_mission_margins(M, spec, n, seed, cap, out, &nout)   disk and classical margins of the laws on the LFT
  *   titop_mission_phase_time(M, i, &t0, &t1), titop_mission_science_time(M)
  */
 #ifndef TITOP_MISSION_H
@@ -211,26 +211,42 @@ typedef struct titop_mission_margin {
   double gm_db[3], pm_deg[3]; /* their disk-based gain (dB, the smaller side) and phase (deg) margins */
   double w[3];         /* critical frequencies, rad/s */
   double multi_alpha, multi_gm_db, multi_pm_deg; /* all three axes perturbed at once */
+  /* classical margins of the same loops, axis i broken and the other two closed (titop_margins_siso) */
+  double cgm_up_db[3];   /* gain-increase margin, dB (> 0; INFINITY: no phase crossing above 1) */
+  double cgm_down_db[3]; /* gain-reduction margin, dB (< 0; -INFINITY: no phase crossing below 1) */
+  double w_gm_up[3], w_gm_down[3]; /* their phase-crossover frequencies, rad/s (NAN: none) */
+  double cpm_deg[3];     /* phase margin, deg, the gain crossing's of smallest |PM| (INFINITY: none) */
+  double w_pm[3];        /* its gain-crossover frequency, rad/s */
+  double dm[3];          /* delay margin, s: the smallest extra loop delay that destabilises */
 } titop_mission_margin;
 
-/* titop_mission_margins -- disk margins of the baseline laws on the LFT of the spec.
+/* titop_mission_margins -- disk and classical margins of the baseline laws on the LFT of the spec.
  * Purpose:   for each phase driven by the wheels (thruster phases are pulse-modulated: not
  *            analysed), at the mission's parameter values and at nsamples sampled spacecraft
  *            (titop_lft_sample(seed, k)): the loop broken at the body torque, plant the LFT
  *            from the wheels (through the allocation) to the phase's attitude and rate sensors,
  *            controller the law in continuous time (PID, roll-off, notches, the hold's delay
- *            e^{-s ts/2} by a Pade approximant), disk margins by titop_margins_disk. The
- *            disk-based gain and phase margins bound the classical ones from below.
+ *            e^{-s ts/2} by a Pade approximant); disk margins by titop_margins_disk; per axis
+ *            the classical margins of L_i = 1/S_ii - 1 (axis i broken at the plant input, the
+ *            other two closed) by titop_margins_siso: gain margins 1/|L_i| at the phase
+ *            crossings (the nearest above and below 1), phase margin pi + arg L_i(jw_pm) at
+ *            |L_i| = 1, delay margin PM/w_pm. The disk-based gain and phase margins bound the
+ *            classical ones from below: cgm_up_db >= gm_db, -cgm_down_db >= gm_db (balanced
+ *            disk), |cpm_deg| >= pm_deg (docs/mission.md 5.5).
  * Arguments: m [in]; spec [in] the spec the mission was made from; nsamples [in]; seed [in];
  *            cap [in] capacity of out; out [out] (nphases_analysed x (nsamples + 1) entries,
  *            phase-major; those beyond cap are counted but not written); nout [out] the count.
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_SINGULAR (a LOS sensor blind to a rotation); the
  *            errors of titop_spec_build, titop_lft_select_names (a sensor
  *            the LFT has not), titop_margins_disk; TITOP_E_NOMEM.
- * Method:    docs/mission.md section 5.5. Cost: one titop_spec_build, then per sample one LFT
- *            evaluation and one disk-margin computation (O(n^3)).
- * Verified:  tests/mission/test_mission_run.c (a rigid bus: the margins of the continuous PD loop
- *            in closed form). */
+ * Method:    docs/mission.md section 5.5 (the loop: src/mission/mission_loop.c, shared with
+ *            titop_mission_budget). Cost: one titop_spec_build, then per sample one LFT
+ *            evaluation, one disk-margin computation and three titop_margins_siso (O(n^3) each).
+ * Ownership: caller's array. Thread safe (no shared state).
+ * Verified:  tests/mission/test_mission_run.c test_margins (a rigid bus: the disk margins of the
+ *            continuous PID loop in closed form; the classical phase margin at the analytic gain
+ *            crossover, the gain margins at the phase crossings of the PID and the Pade delay,
+ *            the delay margin PM/w; classical >= disk-based on every sample). */
 TITOP_API titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spec, size_t nsamples,
                                              uint64_t seed, size_t cap, titop_mission_margin *out, size_t *nout);
 

@@ -296,6 +296,21 @@ static int write_results(const mission_args *a, titop_mission *m, const titop_sc
     cJSON_AddItemToObject(o, "multi_gain_margin_db", num(r->multi_gm_db));
     cJSON_AddItemToObject(o, "multi_phase_margin_deg", num(r->multi_pm_deg));
     cJSON_AddBoolToObject(o, "meets_6db_30deg", r->stable && gm >= 6.0 && pm >= 30.0);
+    /* the classical margins of the same loops, the worst axis of each (disk-based <= classical) */
+    double up = INFINITY, down = -INFINITY, cpm = INFINITY, dm = INFINITY, wu = NAN, wd = NAN, wp = NAN;
+    for (int k = 0; k < 3 && r->stable; k++) {
+      if (r->cgm_up_db[k] < up) up = r->cgm_up_db[k], wu = r->w_gm_up[k];
+      if (r->cgm_down_db[k] > down) down = r->cgm_down_db[k], wd = r->w_gm_down[k];
+      if (fabs(r->cpm_deg[k]) < cpm) cpm = fabs(r->cpm_deg[k]), wp = r->w_pm[k];
+      dm = fmin(dm, r->dm[k]);
+    }
+    cJSON_AddItemToObject(o, "classical_gm_up_db", num(r->stable ? up : NAN));
+    cJSON_AddItemToObject(o, "classical_w_gm_up", num(wu));
+    cJSON_AddItemToObject(o, "classical_gm_down_db", num(r->stable ? down : NAN));
+    cJSON_AddItemToObject(o, "classical_w_gm_down", num(wd));
+    cJSON_AddItemToObject(o, "classical_pm_deg", num(r->stable ? cpm : NAN));
+    cJSON_AddItemToObject(o, "classical_w_pm", num(wp));
+    cJSON_AddItemToObject(o, "delay_margin_s", num(r->stable ? dm : NAN));
     cJSON_AddItemToArray(mg, o);
   }
   char *text = cJSON_Print(root), path[4096];

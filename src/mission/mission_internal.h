@@ -5,6 +5,7 @@
 
 #include <stddef.h>
 
+#include "titop/lft.h"
 #include "titop/mission.h"
 #include "titop/sim.h"
 #include "titop/status.h"
@@ -126,5 +127,35 @@ const ctl_law *mission__law_of(const titop_mission *m, size_t phase);
 const char *mission__output_name(const titop_mission *m, size_t i);
 const char *mission__input_name(const titop_mission *m, size_t i);
 void mission__params_of(const titop_mission *m, size_t *n, const char *const **names, const double **values);
+
+/* ---- mission_loop.c: one wheel phase's loop on the LFT (docs/mission.md 5.5, 5.6) ----------- */
+
+#define TITOP_LOOP_MAXOUT 11 /* plant outputs: 3 attitude, 3 rate, 3 root attitude, 2 LOS */
+
+typedef struct mission_loop {
+  size_t phase;
+  int los;            /* the law's x, y errors come from the LOS sensor (else the star tracker) */
+  size_t na;          /* measured attitude channels: 2 (LOS sensor) or 3 (star tracker) */
+  size_t meas, rate;  /* the simulator outputs of the attitude (or LOS) sensor and the rate sensor */
+  size_t nfsm;        /* FSM command inputs after the 3 body torques: 2 for a budget loop whose
+                         law drives the FSM, else 0 */
+  size_t natt, nlos;  /* performance outputs after the na + 3 sensor outputs: the root's attitude
+                         (3, rad, root axes) and the LOS (2, rad); 0 for the margins */
+  titop_lft *plant;   /* inputs [T (3, body torque, N m); fsm (nfsm)], outputs [meas (na); rate (3);
+                         root attitude (natt); LOS (nlos)] */
+  titop_ss *K;        /* the law in continuous time: inputs [meas (na); rate (3)], outputs -T (3) */
+} mission_loop;
+
+/* 1 when phase law l is analysed on the LFT (driven by the wheels, not the thrusters). */
+int mission__loop_analysed(const ctl_law *l);
+/* The loop of `phase` on the spec's LFT full (borrowed); perf: add the budget's FSM inputs and
+ * performance outputs. Errors are reported under func's name. lp freed by mission__loop_free. */
+titop_status mission__loop_new(const char *func, const titop_mission *m, const titop_lft *full, size_t phase,
+                               int perf, mission_loop *lp);
+/* The minimal plant at sample k (0: the mission's values; k >= 1: titop_lft_sample(full, seed,
+ * k - 1), vals: titop_lft_nblocks(full) doubles of workspace). */
+titop_status mission__loop_plant(const mission_loop *lp, const titop_mission *m, const titop_lft *full, size_t k,
+                                 uint64_t seed, double *vals, titop_ss **P);
+void mission__loop_free(mission_loop *lp);
 
 #endif

@@ -1,22 +1,16 @@
 /* mission_margins.c -- stability margins of the baseline laws on the LFT (docs/mission.md section
  * 5.5): for each phase driven by the wheels, at the nominal values and at sampled spacecraft,
- * the disk margins (loop-at-a-time per body axis and multi-loop) of the loop broken at the body
- * torque, with the analysis toolkit (titop_margins_disk, Seiler, Packard and Gahinet 2020).
- *
- * Plant P(s): the LFT at the sample (its minimal realisation: the modes the loop does not see,
- * such as the wheels' null-space momentum and the translation, are removed), inputs the wheels' motor torques through the allocation
- * (T -> Tm = -A^+ T: body torques), outputs the phase's attitude sensor (STR.thx/y/z, sensor
- * axes; with a LOS sensor FGS.thx/y the x, y errors through G_los^-1 and z from the integrated
- * gyro rate, as the law estimates them) and rate sensor. Controller
- * K(s): the law of ctl_baseline.c in continuous time [ctl-pid]: per axis
- *     T = -J (w_c^2 e + 2 zeta w_c w + (w_c^2 / T_i) int e),  e = R_m theta_s,
- * then the roll-off, the notches (their continuous prototypes: Tustin with prewarping matches
- * them at their own frequencies) and e^{-s ts/2} (the zero-order hold, first-order Pade). The
- * thruster phases are not analysed (pulse modulation is not a linear actuator), nor the FSM loop.
+ * the loop of mission_loop.c broken at the body torque and
+ *  - its disk margins (loop-at-a-time per body axis and multi-loop) by titop_margins_disk
+ *    (Seiler, Packard and Gahinet 2020);
+ *  - the classical margins of each axis's loop with the other two closed, L_i = 1/S_ii - 1
+ *    (MATLAB loopsens' "Li"), by titop_margins_siso: the gain margins on both sides, the phase
+ *    margin, their crossover frequencies and the delay margin. The disk of the disk margin
+ *    contains the pure gain and pure phase changes, so the disk-based values bound these from
+ *    below (Seiler et al. 2020, section "Disk margins and classical margins").
  */
 #include <math.h>
 #include <stdint.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,129 +18,68 @@
 #include "mission_internal.h"
 #include "titop/lft.h"
 #include "titop/margins.h"
-#include "titop/channels.h"
 #include "titop/spec.h"
 
 /* Algorithmic constants: the frequency grid of the disk margins (refined between points by
  * titop_margins_disk). It starts above 0: the free-floating model keeps quasi-static motions the
  * attitude loop does not act on (an array turning freely about its drive), whose closed-loop
- * poles sit at 0 and make S(0) singular. */
+ * poles sit at 0 and make S(0) singular. MAXCROSS: the phase crossings kept per loop. */
 #define NGRID 600
 #define GRID_LO 1e-4 /* rad/s */
 #define GRID_HI 1e4  /* rad/s */
+#define MAXCROSS 64
+#define DEG (180.0 / 3.14159265358979323846)
 
-/* A SISO section in state space (at most 2 states). */
-typedef struct sec {
-  size_t n;
-  double a[4], b[2], c[2], d;
-} sec;
+static titop_status axis_loop(const titop_lft *L, int i, titop_ss **out);
+static titop_status classical(const titop_ss *P, const titop_ss *K, titop_mission_margin *r);
 
-/* g = g2 g1 (g1 first): A = [A1 0; B2 C1 A2], B = [B1; B2 D1], C = [D2 C1 C2], D = D2 D1. */
-static void series(size_t *n, double *A, double *B, double *C, double *D, const sec *s2) {
-  size_t n1 = *n, n2 = s2->n, N = n1 + n2;
-  double An[64 * 64] = {0}, Bn[64] = {0}, Cn[64] = {0};
-  for (size_t i = 0; i < n1; i++) {
-    for (size_t j = 0; j < n1; j++) An[i + N * j] = A[i + n1 * j];
-    Bn[i] = B[i];
-    Cn[i] = s2->d * C[i];
-  }
-  for (size_t i = 0; i < n2; i++) {
-    for (size_t j = 0; j < n1; j++) An[n1 + i + N * j] = s2->b[i] * C[j];
-    for (size_t j = 0; j < n2; j++) An[n1 + i + N * (n1 + j)] = s2->a[i + n2 * j];
-    Bn[n1 + i] = s2->b[i] * *D;
-    Cn[n1 + i] = s2->c[i];
-  }
-  *D = s2->d * *D;
-  *n = N;
-  memcpy(A, An, N * N * sizeof *A);
-  memcpy(B, Bn, N * sizeof *B);
-  memcpy(C, Cn, N * sizeof *C);
+/* L_i of axis i: L = K P at the plant input (K outputs -T), inputs and outputs ordered [i, others],
+ * the others closed by u_o = -y_o (titop_lft_star with -I_2). */
+static titop_status axis_loop(const titop_lft *L, int i, titop_ss **out) {
+  titop_status st = TITOP_OK;
+  titop_lft *Lp = NULL, *neg = NULL, *Li = NULL;
+  size_t idx[3] = {(size_t)i, (size_t)(i + 1) % 3, (size_t)(i + 2) % 3};
+  double mi[4] = {-1.0, 0.0, 0.0, -1.0};
+  TITOP_TRY(titop_lft_select(L, 3, idx, 3, idx, &Lp));
+  TITOP_TRY(titop_lft_new_const(2, 2, mi, &neg));
+  TITOP_TRY(titop_lft_star(Lp, neg, 2, 2, &Li));
+  TITOP_TRY(titop_lft_nominal(Li, out));
+done:
+  titop_lft_free(Lp), titop_lft_free(neg), titop_lft_free(Li);
+  return st;
 }
 
-/* The per-axis filter chain of law l: roll-off, notches, the hold's delay. */
-static void chain(const ctl_law *l, size_t *n, double *A, double *B, double *C, double *D) {
-  *n = 0;
-  *D = 1.0;
-  if (l->rolloff > 0.0) { /* w^2 / (s^2 + 2 z w s + w^2): x1' = x2, x2' = -w^2 x1 - 2 z w x2 + u, y = w^2 x1 */
-    double w = l->rolloff;
-    sec s = {2, {0.0, -w * w, 1.0, -1.4 * w}, {0.0, 1.0}, {w * w, 0.0}, 0.0};
-    series(n, A, B, C, D, &s);
-  }
-  for (size_t k = 0; k < l->nnotch; k++) { /* 1 + 2 (zz - zp) w s / (s^2 + 2 zp w s + w^2) */
-    double w = l->notch[k];
-    sec s = {2, {0.0, -w * w, 1.0, -0.8 * w}, {0.0, 1.0}, {0.0, 2.0 * (0.02 - 0.4) * w}, 1.0};
-    series(n, A, B, C, D, &s);
-  }
-  double tau = 0.5 * l->ts; /* e^{-s tau} ~ (1 - s tau/2) / (1 + s tau/2) = -1 + 2 / (1 + s tau / 2) */
-  sec s = {1, {-2.0 / tau}, {2.0 / tau}, {2.0}, -1.0};
-  series(n, A, B, C, D, &s);
-}
-
-/* K(s): inputs [measurement (na = 3 attitude angles, or 2 LOS angles); w (3)], outputs minus the
- * body torque (3). The attitude error e = Ee_s s + Ee_u u: with a star tracker e = R_m theta_s;
- * with a LOS sensor e_z = z, z' = w_z (the gyro-propagated estimate, [ctl-est]) and
- * e_xy = G_xy^-1 (theta_los - G_z z). */
-static titop_status controller(const ctl_law *l, const ctl_design *d, const double Re[9], int los,
-                               titop_ss **out) {
-  double Af[64 * 64], Bf[64], Cf[64], Df;
-  size_t nf;
-  chain(l, &nf, Af, Bf, Cf, &Df);
-  size_t na = los ? 2 : 3, nu = na + 3, nz = los ? 1 : 0, ni = l->ti > 0.0 ? 3 : 0, ns = nz + ni, N = ns + 3 * nf;
-  double kp = l->wc * l->wc, kd = 2.0 * l->zeta * l->wc, ki = ni ? kp / l->ti : 0.0;
-  double Es[3 * 4] = {0}, Eu[3 * 6] = {0}, Gi[4] = {0}; /* e = Es [z; x] + Eu u (ld 3) */
-  if (los) {
-    const double *G = d->Glos; /* 2 x 3 column-major: columns x, y, z */
-    double det = G[0] * G[3] - G[2] * G[1];
-    if (!(fabs(det) > 0.0))
-      return titop__err_set(TITOP_E_SINGULAR, "titop_mission_margins", "the LOS does not see the x, y rotations");
-    Gi[0] = G[3] / det, Gi[2] = -G[2] / det, Gi[1] = -G[1] / det, Gi[3] = G[0] / det;
-    for (int r = 0; r < 2; r++) {
-      for (int c = 0; c < 2; c++) Eu[r + 3 * c] = Gi[r + 2 * c];
-      Es[r] = -(Gi[r] * G[4] + Gi[r + 2] * G[5]);
+/* The classical margins of the three axis loops of K P (its first 3 inputs: the body torques). */
+static titop_status classical(const titop_ss *P, const titop_ss *K, titop_mission_margin *r) {
+  titop_status st = TITOP_OK;
+  titop_lft *Pl = NULL, *Kl = NULL, *L = NULL;
+  titop_ss *Li = NULL;
+  TITOP_TRY(titop_lft_new_ss(P, &Pl));
+  TITOP_TRY(titop_lft_new_ss(K, &Kl));
+  TITOP_TRY(titop_lft_mul(Kl, Pl, &L));
+  for (int a = 0; a < 3; a++) {
+    titop_margin_cross pc[MAXCROSS], gc[MAXCROSS];
+    titop_margins cm;
+    TITOP_TRY(axis_loop(L, a, &Li));
+    TITOP_TRY(titop_margins_siso(Li, MAXCROSS, pc, gc, &cm));
+    titop_ss_free(Li);
+    Li = NULL;
+    double up = INFINITY, down = 0.0, wu = NAN, wd = NAN;
+    for (size_t k = 0; k < cm.n_phase && k < MAXCROSS; k++) {
+      if (pc[k].margin > 1.0 && pc[k].margin < up) up = pc[k].margin, wu = pc[k].w;
+      if (pc[k].margin < 1.0 && pc[k].margin > down) down = pc[k].margin, wd = pc[k].w;
     }
-    Es[2] = 1.0;
-  } else {
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) Eu[r + 3 * c] = Re[r + 3 * c];
+    r->cgm_up_db[a] = 20.0 * log10(up);     /* INFINITY: no crossing above 1 */
+    r->cgm_down_db[a] = 20.0 * log10(down); /* -INFINITY: none below */
+    r->w_gm_up[a] = wu;
+    r->w_gm_down[a] = wd;
+    r->cpm_deg[a] = cm.pm * DEG;
+    r->w_pm[a] = cm.w_pm;
+    r->dm[a] = cm.dm;
   }
-  /* -T = J (kp e + kd w + ki x) = Ms [z; x] + Mu u */
-  double Ms[3 * 4] = {0}, Mu[3 * 6] = {0}, D[3 * 6] = {0};
-  for (int r = 0; r < 3; r++) {
-    for (size_t c = 0; c < ns; c++) {
-      double v = 0.0;
-      for (int k = 0; k < 3; k++) v += d->J[r + 3 * k] * (kp * Es[k + 3 * c] + (c >= nz && c - nz == (size_t)k ? ki : 0.0));
-      Ms[r + 3 * c] = v;
-    }
-    for (size_t c = 0; c < nu; c++) {
-      double v = 0.0;
-      for (int k = 0; k < 3; k++) v += d->J[r + 3 * k] * (kp * Eu[k + 3 * c] + (c == na + (size_t)k ? kd : 0.0));
-      Mu[r + 3 * c] = v;
-    }
-  }
-  double *A = calloc(N * N + 1, sizeof *A), *B = calloc(N * nu + 1, sizeof *B), *C = calloc(3 * N + 1, sizeof *C);
-  titop_status st;
-  if (!A || !B || !C) {
-    free(A), free(B), free(C);
-    return titop__err_set(TITOP_E_NOMEM, "titop_mission_margins", "controller of %zu states", N);
-  }
-  if (nz) B[0 + N * (na + 2)] = 1.0; /* z' = w_z */
-  for (size_t a = 0; a < ni; a++) { /* x' = e */
-    for (size_t c = 0; c < ns; c++) A[nz + a + N * c] = Es[a + 3 * c];
-    for (size_t c = 0; c < nu; c++) B[nz + a + N * c] = Eu[a + 3 * c];
-  }
-  for (size_t ax = 0; ax < 3; ax++) {
-    size_t o = ns + ax * nf;
-    for (size_t i = 0; i < nf; i++) {
-      for (size_t j = 0; j < nf; j++) A[o + i + N * (o + j)] = Af[i + nf * j];
-      for (size_t j = 0; j < ns; j++) A[o + i + N * j] = Bf[i] * Ms[ax + 3 * j];
-      for (size_t c = 0; c < nu; c++) B[o + i + N * c] = Bf[i] * Mu[ax + 3 * c];
-      C[ax + 3 * (o + i)] = Cf[i];
-    }
-    for (size_t j = 0; j < ns; j++) C[ax + 3 * j] = Df * Ms[ax + 3 * j];
-    for (size_t c = 0; c < nu; c++) D[ax + 3 * c] = Df * Mu[ax + 3 * c];
-  }
-  st = titop_ss_new(N, nu, 3, A, B, C, D, out);
-  free(A), free(B), free(C);
+done:
+  titop_lft_free(Pl), titop_lft_free(Kl), titop_lft_free(L);
+  titop_ss_free(Li);
   return st;
 }
 
@@ -155,10 +88,10 @@ titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spe
   TITOP_ENTER();
   if (!m || !spec || !nout || (cap && !out)) TITOP_FAIL(TITOP_E_NULL, "an argument is NULL");
   titop_status st = TITOP_OK;
-  titop_lft *full = NULL, *sel = NULL, *pl = NULL;
-  titop_ss *K = NULL, *P = NULL;
+  titop_lft *full = NULL;
+  titop_ss *P = NULL;
+  mission_loop lp = {0};
   double *vals = NULL;
-  const ctl_design *d = mission__design_of(m);
   size_t nph = titop_scenario_nphases(mission__scenario_of(m)), cnt = 0;
   double grid[NGRID];
   for (size_t i = 0; i < NGRID; i++) grid[i] = GRID_LO * pow(GRID_HI / GRID_LO, (double)i / (NGRID - 1));
@@ -166,84 +99,45 @@ titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spe
   TITOP_TRY(titop_spec_build(spec, NULL, &full, NULL));
   TITOP_TRY(titop__calloc(titop_lft_nblocks(full) + 1, sizeof *vals, &vals));
   for (size_t p = 0; p < nph; p++) {
-    const ctl_law *l = mission__law_of(m, p);
-    if (!l->use_wheels || l->use_thr) continue;
-    /* the plant's channels: the attitude sensor (or the LOS sensor for x, y), the rate sensor */
-    char on[6][TITOP_CHANNEL_NAME_MAX], in[CTL_MAXWHEEL][TITOP_CHANNEL_NAME_MAX];
-    const char *op[6], *ip[CTL_MAXWHEEL];
-    int los = l->yq == SIZE_MAX || (l->ylos != SIZE_MAX && d->has_los); /* the law's x, y source */
-    const char *att = mission__output_name(m, los ? l->ylos : l->yq);
-    const char *gyr = mission__output_name(m, l->yw);
-    size_t na = los ? 2 : 3;
-    double Re[9];
-    ctl__qdcm(l->qmount, Re); /* sensor -> body */
-    static const char *const ax[3] = {"thx", "thy", "thz"}, *const wx[3] = {"wx", "wy", "wz"};
-    for (size_t k = 0; k < na; k++) snprintf(on[k], sizeof on[k], "%.*s.%s", (int)(strchr(att, '.') - att), att, ax[k]);
-    for (int k = 0; k < 3; k++) snprintf(on[na + k], sizeof on[na + k], "%.*s.%s", (int)(strchr(gyr, '.') - gyr), gyr, wx[k]);
-    for (size_t k = 0; k < na + 3; k++) op[k] = on[k];
-    for (size_t i = 0; i < d->nw; i++) {
-      snprintf(in[i], sizeof in[i], "%s", mission__input_name(m, d->wu[i]));
-      ip[i] = in[i];
-    }
-    TITOP_TRY(titop_lft_select_names(full, na + 3, op, d->nw, ip, &sel));
-    double G[CTL_MAXWHEEL * 3];
-    for (size_t i = 0; i < d->nw; i++)
-      for (int c = 0; c < 3; c++) G[i + d->nw * c] = -d->wpinv[i + d->nw * c];
-    TITOP_TRY(titop_lft_gain_in(sel, 0, d->nw, 3, G, &pl));
-    TITOP_TRY(controller(l, d, Re, los, &K));
+    if (!mission__loop_analysed(mission__law_of(m, p))) continue;
+    TITOP_TRY(mission__loop_new(__func__, m, full, p, 0, &lp));
     for (size_t k = 0; k <= nsamples; k++) {
       titop_disk_margin loops[3], multi;
-      if (k == 0) { /* the mission's own values */
-        size_t np;
-        const char *const *pn;
-        const double *pv;
-        mission__params_of(m, &np, &pn, &pv);
-        st = titop_lft_eval(pl, np, pn, pv, &P);
-      } else if ((st = titop_lft_sample(full, seed, k - 1, vals)) >= 0) {
-        st = titop_lft_eval_values(pl, vals, &P);
-      }
-      if (st < 0) goto done;
-      /* the wheel speeds' null space, translations, the wheels' angles: not in the loop (relative
-       * tolerance 1e-6: below it the free-floating SPCM keeps modes at |s| < 1e-12 that the
-       * stability test of titop_margins_disk calls unstable) */
-      titop_ss *Pm = NULL;
-      TITOP_TRY(titop_ss_minreal(P, 1e-6, &Pm, NULL));
-      titop_ss_free(P);
-      P = Pm;
-      st = titop_margins_disk(P, K, TITOP_LOOP_INPUT, 0.0, NGRID, grid, loops, &multi, NULL, NULL);
-      titop_ss_free(P);
-      P = NULL;
+      TITOP_TRY(mission__loop_plant(&lp, m, full, k, seed, vals, &P));
+      st = titop_margins_disk(P, lp.K, TITOP_LOOP_INPUT, 0.0, NGRID, grid, loops, &multi, NULL, NULL);
+      if (st < 0 && st != TITOP_E_ARG) goto done; /* TITOP_E_ARG: the closed loop is unstable at the sample */
       if (cnt < cap) {
         titop_mission_margin *r = &out[cnt];
         memset(r, 0, sizeof *r);
         r->phase = p;
         r->sample = k;
         r->stable = st >= 0;
-        for (int a = 0; a < 3 && st >= 0; a++) {
-          r->alpha[a] = loops[a].alpha;
-          r->gm_db[a] = 20.0 * log10(fmin(1.0 / loops[a].gm_lo, loops[a].gm_hi));
-          r->pm_deg[a] = loops[a].pm * 180.0 / 3.14159265358979323846;
-          r->w[a] = loops[a].w;
-        }
-        if (st >= 0) {
+        if (r->stable) {
+          for (int a = 0; a < 3; a++) {
+            r->alpha[a] = loops[a].alpha;
+            r->gm_db[a] = 20.0 * log10(fmin(1.0 / loops[a].gm_lo, loops[a].gm_hi));
+            r->pm_deg[a] = loops[a].pm * DEG;
+            r->w[a] = loops[a].w;
+          }
           r->multi_alpha = multi.alpha;
           r->multi_gm_db = 20.0 * log10(fmin(1.0 / multi.gm_lo, multi.gm_hi));
-          r->multi_pm_deg = multi.pm * 180.0 / 3.14159265358979323846;
+          r->multi_pm_deg = multi.pm * DEG;
+          TITOP_TRY(classical(P, lp.K, r));
         }
       }
-      if (st < 0 && st != TITOP_E_ARG) goto done; /* TITOP_E_ARG: the closed loop is unstable at the sample */
+      titop_ss_free(P);
+      P = NULL;
       titop__err_reset();
       st = TITOP_OK;
       cnt++;
     }
-    titop_lft_free(sel), titop_lft_free(pl), titop_ss_free(K);
-    sel = pl = NULL;
-    K = NULL;
+    mission__loop_free(&lp);
   }
   *nout = cnt;
 done:
-  titop_lft_free(full), titop_lft_free(sel), titop_lft_free(pl);
-  titop_ss_free(K), titop_ss_free(P);
+  titop_lft_free(full);
+  mission__loop_free(&lp);
+  titop_ss_free(P);
   free(vals);
   return st;
 }

@@ -19,6 +19,12 @@
  *     1 / sup_w |S(jw) - 1/2| (balanced disk, Seiler et al. 2020 eq. 7) with S = 1 / (1 + L),
  *     L(s) = (J_aa / J_eff,a) (k_p + k_d s + k_i / s) (1 - s ts/4) / ((1 + s ts/4) s^2), evaluated
  *     here on a dense grid refined by golden section (no state space, no titop).
+ *     The classical margins of the same loop from its closed form: the gain crossover w_c by
+ *     bisection on jr |k_p + j (k_d w - k_i / w)| = w^2 (|Pade| = 1), the phase margin
+ *     PM = atan2(k_d w_c - k_i / w_c, k_p) - 2 atan(w_c ts / 4), the delay margin PM / w_c; the
+ *     phase crossings by bisection on atan2(k_d w - k_i / w, k_p) = 2 atan(w ts / 4) (the PID's
+ *     lead against the Pade delay's lag: one below and one above the crossover), the gain
+ *     margins w^2 / (jr |PID(jw)|) there; and on every sample classical >= disk-based.
  *  6. bad input: each error names its culprit. */
 #include <math.h>
 #include <setjmp.h>
@@ -295,6 +301,25 @@ static double peak_s(double jr, double wc, double zeta, double ti) {
   return best;
 }
 
+/* The closed-form loop of axis a: jr (kp + j (kd w - ki / w)) (1 - j w ts/4) / ((1 + j w ts/4) (jw)^2):
+ * its PID phase minus the Pade lag (the phase of L is that minus pi), and |L|. */
+typedef struct pid_loop {
+  double jr, kp, kd, ki;
+} pid_loop;
+static double pid_phase(const pid_loop *p, double w) { return atan2(p->kd * w - p->ki / w, p->kp) - 2.0 * atan(w * TS / 4.0); }
+static double pid_mag(const pid_loop *p, double w) { return p->jr * hypot(p->kp, p->kd * w - p->ki / w) / (w * w); }
+/* Bisection of f(w) = 0 on [a, b] in log w (f(a) f(b) < 0), to the last bit. */
+static double bisect_w(const pid_loop *p, int mag, double a, double b) {
+  double fa = mag ? log(pid_mag(p, a)) : pid_phase(p, a);
+  for (int it = 0; it < 200; it++) {
+    double c = sqrt(a * b), fc = mag ? log(pid_mag(p, c)) : pid_phase(p, c);
+    if (c == a || c == b) break;
+    if ((fc < 0.0) == (fa < 0.0)) a = c, fa = fc;
+    else b = c;
+  }
+  return sqrt(a * b);
+}
+
 static void test_margins(void **state) {
   (void)state;
   fixture f;
@@ -317,6 +342,44 @@ static void test_margins(void **state) {
   }
   assert_true(mm[0].stable && mm[0].phase == 1 && mm[0].sample == 0 && mm[2].sample == 2);
   assert_true(worst < 1e-6);
+  /* classical margins against the closed form */
+  double cworst = 0.0;
+  for (int a = 0; a < 3; a++) {
+    pid_loop pl = {d.J[a + 3 * a] / (d.J[a + 3 * a] - ieff[a]), 0.09, 2.0 * 0.8 * 0.3, 0.09 / 40.0};
+    double wc = bisect_w(&pl, 1, 1e-3, 1e2), pm = pid_phase(&pl, wc) * 180.0 / PI;
+    double wpc[2], gm[2];
+    size_t npc = 0;
+    for (int i = 0; i < 4000 && npc < 2; i++) { /* the two phase crossings, by increasing frequency */
+      double w0 = 1e-3 * pow(10.0, i / 500.0), w1 = 1e-3 * pow(10.0, (i + 1) / 500.0);
+      if ((pid_phase(&pl, w0) < 0.0) != (pid_phase(&pl, w1) < 0.0)) {
+        wpc[npc] = bisect_w(&pl, 0, w0, w1);
+        gm[npc] = 20.0 * log10(1.0 / pid_mag(&pl, wpc[npc]));
+        npc++;
+      }
+    }
+    assert_int_equal(npc, 2);
+    printf("axis %d: classical GM %+.4f dB at %.5f rad/s (closed form %+.4f at %.5f), %+.4f dB at %.4f rad/s "
+           "(%+.4f at %.4f), PM %.4f deg at %.5f rad/s (%.4f at %.5f), DM %.5f s (%.5f)\n",
+           a, mm[0].cgm_down_db[a], mm[0].w_gm_down[a], gm[0], wpc[0], mm[0].cgm_up_db[a], mm[0].w_gm_up[a], gm[1],
+           wpc[1], mm[0].cpm_deg[a], mm[0].w_pm[a], pm, wc, mm[0].dm[a], pm * PI / 180.0 / wc);
+    cworst = fmax(cworst, fabs(mm[0].cgm_down_db[a] - gm[0]) / fabs(gm[0]));
+    cworst = fmax(cworst, fabs(mm[0].cgm_up_db[a] - gm[1]) / fabs(gm[1]));
+    cworst = fmax(cworst, fabs(mm[0].w_gm_down[a] - wpc[0]) / wpc[0]);
+    cworst = fmax(cworst, fabs(mm[0].w_gm_up[a] - wpc[1]) / wpc[1]);
+    cworst = fmax(cworst, fabs(mm[0].cpm_deg[a] - pm) / pm);
+    cworst = fmax(cworst, fabs(mm[0].w_pm[a] - wc) / wc);
+    cworst = fmax(cworst, fabs(mm[0].dm[a] - pm * PI / 180.0 / wc) / (pm * PI / 180.0 / wc));
+  }
+  /* 5e-6: the plant is the minimal realisation at relative tolerance 1e-6 (mission_loop.c); the
+   * upper phase crossing (40 rad/s, |L| = 0.012) of the x and y axes sees it at 1e-6 (z: 1e-16) */
+  printf("classical margins vs closed form: worst relative difference %.2e\n", cworst);
+  assert_true(cworst < 5e-6);
+  for (size_t k = 0; k < n; k++) /* the disk bounds the classical margins from below */
+    for (int a = 0; a < 3; a++) {
+      assert_true(mm[k].cgm_up_db[a] >= mm[k].gm_db[a]);
+      assert_true(-mm[k].cgm_down_db[a] >= mm[k].gm_db[a]);
+      assert_true(fabs(mm[k].cpm_deg[a]) >= mm[k].pm_deg[a]);
+    }
   assert_true(mm[0].multi_alpha <= fmin(mm[0].alpha[0], fmin(mm[0].alpha[1], mm[0].alpha[2])) * (1 + 1e-9));
   release(&f);
 }
