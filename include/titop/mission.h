@@ -25,6 +25,7 @@
  *   titop_mission_nreqs(M), titop_mission_get_result(M, i, &r)   compliance of each requirement
  *   titop_mission_get_design(M, &d)                  what the baseline laws know of the spacecraft
  *   titop_mission_margins(M, spec, n, seed, cap, out, &nout)   disk and classical margins of the laws on the LFT
+ *   titop_mission_budget(M, spec, n, seed, cap, out, &nout)    frequency-domain pointing budget of the laws
  *   titop_mission_phase_time(M, i, &t0, &t1), titop_mission_science_time(M)
  */
 #ifndef TITOP_MISSION_H
@@ -249,6 +250,65 @@ typedef struct titop_mission_margin {
  *            the delay margin PM/w; classical >= disk-based on every sample). */
 TITOP_API titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spec, size_t nsamples,
                                              uint64_t seed, size_t cap, titop_mission_margin *out, size_t *nout);
+
+/* The frequency-domain budget of one requirement at one spacecraft (titop_mission_budget). */
+typedef struct titop_mission_budget_entry {
+  size_t req;          /* the requirement (scenario index) */
+  size_t phase;        /* its phase */
+  size_t sample;       /* 0: the mission's parameter values; k >= 1: titop_lft_sample(seed, k - 1) */
+  int stable;          /* the closed loop is stable (else nothing below is evaluated) */
+  int evaluated;       /* 1: value computed; 0: the loop is unstable or the model has not the
+                          signal (LOS without a telescope) */
+  double sigma[4];     /* standard deviation of the index (rad): axes x, y, z (attitude) or x, y (LOS);
+                          [3] the 2-axis LOS per-axis equivalent sqrt((var_x + var_y) / 2) */
+  double factor;       /* the probability factor applied to the worst axis's sigma */
+  double value;        /* factor x sigma of the worst selected axis, rad (NAN when not evaluated) */
+  size_t worst_axis;   /* 0 x, 1 y, 2 z, 3 the 2-axis LOS */
+  double bound;        /* the requirement's bound, rad */
+  double relerr;       /* the largest relative error estimate of the variance integrals */
+} titop_mission_budget_entry;
+
+/* titop_mission_budget -- the frequency-domain pointing budget of the baseline laws.
+ * Purpose:   for each requirement on the attitude or the LOS of a phase driven by the wheels,
+ *            at the mission's parameter values and at nsamples sampled spacecraft
+ *            (titop_lft_sample(seed, k)), without simulation: the variance of its index
+ *            var_i = (1/pi) int_0^inf W(w) (G Q G^H)_ii dw (simulation.md C.3, the SAMPLED weights
+ *            at the controller period: the samples the time domain judges) of the closed loop G
+ *            of the phase's law on the LFT (the loop of titop_mission_margins, with the FSM loop
+ *            f' = -w_f G_fsm^-1 LOS_m when the law drives it) from the sensors' random noise
+ *            (docs/mission.md 5.6: star tracker and FGS NEA as white noise of intensity
+ *            nea^2 T, T the sample period; gyro ARW sigma_v^2 and white density rho^2/2; gyro
+ *            bias instability B as a Gauss-Markov process of 300 s, intensity 2 B^2 / 300) to the
+ *            root's attitude and the LOS; the value at the requirement's probability p:
+ *            n_P(p) sigma per axis (titop_metrics_gauss_factor), k_R(p) sqrt((var_x + var_y)/2)
+ *            for the 2-axis LOS (titop_metrics_rayleigh_factor, equal axes assumed), and for
+ *            RPE[pooled], itself a windowed RMS, sqrt(var) (LOS: sqrt(var_x + var_y)). Sensor
+ *            biases, the LFE, wheel disturbances and the other deterministic effects are not
+ *            included (docs/mission.md 5.6 lists them).
+ * Arguments: m [in] a mission (run or not); spec [in] the spec the mission was made from;
+ *            nsamples [in]; seed [in]; cap [in] capacity of out; out [out] one entry per
+ *            (requirement of an analysed phase, sample), phase-major, then sample, then
+ *            requirement in scenario order; those beyond cap are counted, not written; nout [out]
+ *            the count.
+ * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_SINGULAR (a LOS sensor blind to a rotation, an FSM
+ *            that does not steer the LOS); TITOP_E_SPEC (no root angular acceleration output);
+ *            the errors of titop_spec_build, titop_lft_select_names (a sensor the LFT has not),
+ *            titop_metrics_ss_var (TITOP_E_NOCONV: a variance that diverges, e.g. an APE with a
+ *            free mode excited); TITOP_E_NOMEM.
+ * Method:    the loop of src/mission/mission_loop.c with the root attitude (<root>.P.al*
+ *            integrated twice) and LOS outputs and the FSM inputs; the generalised plant
+ *            [0 P_z; N P_y] closed by the law with titop_lft_star; titop_metrics_ss_var with
+ *            Q = diag(intensities) (docs/metrics.md).
+ * Cost:      one titop_spec_build; per phase and sample one LFT evaluation and minimal
+ *            realisation, O(n^3), and per requirement one titop_metrics_ss_var (10^3 to 10^5
+ *            frequencies at O(n) each after an O(n^3) transformation).
+ * Ownership: caller's array. Thread safe (no shared state).
+ * Verified:  tests/mission/test_mission_budget.c (rigid bus with star-tracker NEA: the APE
+ *            variance equals the Lyapunov solution of the closed-form PID/Pade loop to 1e-6;
+ *            APE, RPE[pooled], PDE against a simulation of that linear loop driven by the held
+ *            noise, within 5 batch-means standard errors). */
+TITOP_API titop_status titop_mission_budget(const titop_mission *m, const titop_spec *spec, size_t nsamples,
+                                            uint64_t seed, size_t cap, titop_mission_budget_entry *out, size_t *nout);
 
 /* titop_mission_nreqs, titop_mission_get_result -- the compliance table after the run.
  * Returns TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (i out of range); TITOP_E_MISUSE (not run). */

@@ -28,9 +28,10 @@
 #define PROGRESS_WALL 0.25 /* s of wall-clock time between two progress lines */
 #define RAD2AS 206264.80624709636 /* arcsec per rad: the report's unit */
 
-enum { OPT_SCENARIO = 1300, OPT_CONTROLLER, OPT_CONTROLLER_ARGS, OPT_NOREPORT, OPT_MARGINS, OPT_METHOD, OPT_STEP };
+enum { OPT_SCENARIO = 1300, OPT_CONTROLLER, OPT_CONTROLLER_ARGS, OPT_NOREPORT, OPT_MARGINS, OPT_METHOD, OPT_STEP, OPT_BUDGET };
 #define DEFAULT_MARGIN_SAMPLES 20 /* sampled spacecraft for the margins, besides the nominal */
-#define MARGIN_SEED 1             /* their seed (titop_lft_sample) */
+#define MARGIN_SEED 1             /* their seed (titop_lft_sample), also the budget's */
+#define DEFAULT_BUDGET_SAMPLES 0  /* sampled spacecraft for the budget, besides the nominal */
 
 typedef struct mission_args {
   const char *spec, *scenario, *out, *controller, *ctl_args;
@@ -38,7 +39,7 @@ typedef struct mission_args {
   char **names;
   double *vals;
   int have_seed, quiet, noreport;
-  long margins;
+  long margins, budget;
   int have_method;
   titop_sim_method method;
   double step;
@@ -76,6 +77,7 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
                                        {"controller-args", required_argument, NULL, OPT_CONTROLLER_ARGS},
                                        {"no-report", no_argument, NULL, OPT_NOREPORT},
                                        {"margins", required_argument, NULL, OPT_MARGINS},
+                                       {"budget", required_argument, NULL, OPT_BUDGET},
                                        {"method", required_argument, NULL, OPT_METHOD},
                                        {"step", required_argument, NULL, OPT_STEP},
                                        {"quiet", no_argument, NULL, OPT_QUIET},
@@ -108,6 +110,11 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
         a->margins = strtol(optarg, &end, 10);
         if (!end || end == optarg || *end || a->margins < -1)
           return cli_usage(v, "--margins %s: expected a number of samples >= 0 (-1: none)", optarg);
+        break;
+      case OPT_BUDGET:
+        a->budget = strtol(optarg, &end, 10);
+        if (!end || end == optarg || *end || a->budget < -1)
+          return cli_usage(v, "--budget %s: expected a number of samples >= 0 (-1: none)", optarg);
         break;
       case OPT_QUIET: a->quiet = 1; break;
       case OPT_SEED:
@@ -219,7 +226,8 @@ static cJSON *num(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON
 
 /* results.json: what the report shows, every number as the library computed it. */
 static int write_results(const mission_args *a, titop_mission *m, const titop_scenario *sc, const char *status,
-                         double wall, size_t nmar, const titop_mission_margin *mar) {
+                         double wall, size_t nmar, const titop_mission_margin *mar, size_t nbud,
+                         const titop_mission_budget_entry *bud) {
   cJSON *root = cJSON_CreateObject(), *ph = cJSON_AddArrayToObject(root, "phases"),
         *rq = cJSON_AddArrayToObject(root, "requirements");
   cJSON_AddStringToObject(root, "scenario", titop_scenario_name(sc));
@@ -313,6 +321,34 @@ static int write_results(const mission_args *a, titop_mission *m, const titop_sc
     cJSON_AddItemToObject(o, "delay_margin_s", num(r->stable ? dm : NAN));
     cJSON_AddItemToArray(mg, o);
   }
+  /* the frequency-domain budget beside the time-domain value of each requirement */
+  cJSON *bg = cJSON_AddArrayToObject(root, "budget");
+  for (size_t i = 0; i < nbud; i++) {
+    const titop_mission_budget_entry *b = &bud[i];
+    titop_mission_result r;
+    titop_scenario_req q;
+    titop_scenario_phase p;
+    titop_scenario_get_req(sc, b->req, &q);
+    titop_scenario_get_phase(sc, b->phase, &p);
+    int have = titop_mission_get_result(m, b->req, &r) >= 0 && r.evaluated;
+    cJSON *o = cJSON_CreateObject(), *sg = cJSON_CreateArray();
+    cJSON_AddStringToObject(o, "requirement", q.name);
+    cJSON_AddStringToObject(o, "phase", p.name);
+    cJSON_AddStringToObject(o, "index", titop_metrics_label(&q.metric));
+    cJSON_AddStringToObject(o, "signal", q.signal == TITOP_SIGNAL_ATTITUDE ? "attitude" : "los");
+    cJSON_AddNumberToObject(o, "sample", (double)b->sample);
+    cJSON_AddBoolToObject(o, "stable", b->stable);
+    cJSON_AddBoolToObject(o, "evaluated", b->evaluated);
+    for (int k = 0; k < 4; k++) cJSON_AddItemToArray(sg, num(b->evaluated ? b->sigma[k] * RAD2AS : NAN));
+    cJSON_AddItemToObject(o, "sigma_arcsec", sg);
+    cJSON_AddItemToObject(o, "factor", num(b->evaluated ? b->factor : NAN));
+    cJSON_AddStringToObject(o, "worst_axis", b->evaluated ? axis[b->worst_axis] : "");
+    cJSON_AddItemToObject(o, "frequency_domain_arcsec", num(b->evaluated ? b->value * RAD2AS : NAN));
+    cJSON_AddItemToObject(o, "time_domain_arcsec", num(have && b->sample == 0 ? r.value * RAD2AS : NAN));
+    cJSON_AddItemToObject(o, "bound_arcsec", num(b->bound * RAD2AS));
+    cJSON_AddItemToObject(o, "relative_error", num(b->evaluated ? b->relerr : NAN));
+    cJSON_AddItemToArray(bg, o);
+  }
   char *text = cJSON_Print(root), path[4096];
   cJSON_Delete(root);
   if (!text) return cli_fail("mission", TITOP_E_NOMEM);
@@ -334,6 +370,7 @@ int cmd_mission(int argc, char **argv) {
   mission_args a;
   memset(&a, 0, sizeof a);
   a.margins = DEFAULT_MARGIN_SAMPLES;
+  a.budget = DEFAULT_BUDGET_SAMPLES;
   a.names = calloc((size_t)argc + 1, sizeof *a.names);
   a.vals = calloc((size_t)argc + 1, sizeof *a.vals);
   titop_spec *spec = NULL;
@@ -385,8 +422,18 @@ int cmd_mission(int argc, char **argv) {
       else if ((st = titop_mission_margins(m, spec, (size_t)a.margins, MARGIN_SEED, cap, mar, &nmar)) < 0)
         wrc = cli_fail("mission", st);
     }
-    if (wrc == CLI_OK) wrc = write_results(&a, m, sc, status, wall, nmar, mar);
+    size_t nbud = 0;
+    titop_mission_budget_entry *bud = NULL;
+    if (wrc == CLI_OK && !a.controller && a.budget >= 0) { /* the baseline laws' frequency-domain budget */
+      size_t bcap = (size_t)(a.budget + 1) * titop_scenario_nreqs(sc);
+      bud = calloc(bcap + 1, sizeof *bud);
+      if (!bud) wrc = cli_fail("mission", TITOP_E_NOMEM);
+      else if ((st = titop_mission_budget(m, spec, (size_t)a.budget, MARGIN_SEED, bcap, bud, &nbud)) < 0)
+        wrc = cli_fail("mission", st);
+    }
+    if (wrc == CLI_OK) wrc = write_results(&a, m, sc, status, wall, nmar, mar, nbud, bud);
     free(mar);
+    free(bud);
     if (wrc == CLI_OK && !a.noreport) wrc = cli_report("mission", a.out);
     if (wrc == CLI_OK && !a.quiet) {
       printf("%-8s %-8s %-12s %12s %12s %8s  %s\n", "req", "phase", "index", "value [as]", "bound [as]", "margin",

@@ -130,7 +130,7 @@ static const cli_verb verbs[] = {
      "  friction, ... included where they are differentiable).\n"},
     {"mission", cmd_mission, "fly a scenario's timeline and write its pointing report",
      "usage: titop mission SPEC --scenario FILE [--set NAME=VALUE ...] [--seed S]\n"
-     "                     [--controller lib.so [--controller-args STR]] [--margins N] [--no-report]\n"
+     "                     [--controller lib.so [--controller-args STR]] [--margins N] [--budget N] [--no-report]\n"
      "                     [--method rk4|exprk4|cvode] [--step DT]\n"
      "                     [--quiet] -o DIR\n"
      "  Fly the scenario (docs/mission.md): slew, coarse and fine pointing on the nonlinear simulator\n"
@@ -140,8 +140,10 @@ static const cli_verb verbs[] = {
      "  true errors. DIR receives run.mat (t, y, u), mission.mat (t and the mission channels att.*,\n"
      "  los.*, att_meas.*, los_meas.*, mission.*), results.json (phases, compliance table, science\n"
      "  time) and, unless --no-report, report.md, index.html and PNG plots drawn by\n"
-     "  scripts/mission_report.py (python3-matplotlib). --margins N: the baseline laws' disk margins\n"
-     "  on the LFT at the nominal and N sampled spacecraft (default 20; -1: none). --method, --step:\n"
+     "  scripts/mission_report.py (python3-matplotlib). --margins N: the baseline laws' disk and\n"
+     "  classical margins on the LFT at the nominal and N sampled spacecraft (default 20; -1: none).\n"
+     "  --budget N: the frequency-domain pointing budget of the attitude and LOS requirements from the\n"
+     "  sensor noise, at the nominal and N sampled spacecraft (default 0; -1: none). --method, --step:\n"
      "  the simulator's integrator and grid (default the spec's; exprk4 takes steps far beyond RK4's\n"
      "  stability limit, docs/simulator.md (S7b)).\n"
      "  Exit 0 when the mission ran (whether or not\n"

@@ -290,6 +290,13 @@ void sim__sensor_free(titop_sim *s);
 int sim__sensor_due(const titop_sim *s, double t);
 void sim__sensor_sample(titop_sim *s, double t, const double *yideal);
 void sim__sensor_apply(const titop_sim *s, double *y);
+/* Correlation time of the gyros' bias-instability Gauss-Markov process, s (the spec gives its
+ * level only; a flicker floor over the usual 100-1000 s Allan plateau). */
+#define SIM_TAU_BIAS 300.0
+/* The measurement model of the sensor that produces output `out` and its sample period (1/rate,
+ * or the step) in *period, for the mission's frequency-domain budget (mission_budget.c); NULL
+ * when out is no modelled sensor's output or the sensor effects are off. */
+const sim_sensor *sim__sensor_at(const titop_sim *s, size_t out, double *period);
 
 /* sim_optics.c (docs/simulator.md section 11) */
 /* Telescope k of the spec, its mounting ports at (link, pt) with their mode shapes (taken over,

@@ -4,7 +4,7 @@
  * Gyro, each axis (Farrenkopf's model in Crassidis' discrete form, simulation.md F.1), sample
  * period T = 1 / rate:                                                        [sim-sens-gyro]
  *   beta_{k+1} = beta_k + sigma_u sqrt(T) N1                       (rate random walk, rrw)
- *   b_{k+1}    = a b_k + B sqrt(1 - a^2) N3,  a = exp(-T / TAU_BIAS) (bias instability B, Gauss-Markov)
+ *   b_{k+1}    = a b_k + B sqrt(1 - a^2) N3,  a = exp(-T / SIM_TAU_BIAS) (bias instability B, Gauss-Markov)
  *   w_m        = (1 + sf) w + bias + (beta_{k+1} + beta_k) / 2 + b_{k+1}
  *                + sqrt(sigma_v^2 / T + sigma_u^2 T / 12) N2 + rho sqrt(rate / 2) N5
  * (sigma_v: arw, rad/sqrt(s); rho: the one-sided white-noise density); then rounded to the
@@ -30,12 +30,10 @@
 #include "titop/rng.h"
 
 /* ---- algorithmic constants -------------------------------------------------------------------
- * TAU_BIAS    correlation time of the bias-instability Gauss-Markov process, s (the spec gives
- *             its level only; a flicker floor over the usual 100-1000 s Allan plateau).
+ * SIM_TAU_BIAS (sim_internal.h) the correlation time of the bias-instability Gauss-Markov process.
  * LFE_PERIOD  period of the star tracker's low-frequency error without an orbit, s (the
  *             thermo-elastic error is orbit-periodic: 95 min at 700 km).
  * SAMPLE_TOL  a sampling instant within this many steps of a grid time is on it.            */
-#define TAU_BIAS 300.0
 #define LFE_PERIOD 5700.0
 #define SAMPLE_TOL 1e-6
 /* RING_SPARE  readings of a delay line beyond delay / step: the one at or before t - delay, the
@@ -271,7 +269,7 @@ void sim__sensor_sample(titop_sim *s, double t, const double *y) {
     if (j <= se->k) continue;
     double z[3], beta0[3];
     for (long k = se->k + 1; k <= j; k++) { /* the bias processes, one instant at a time */
-      double a = exp(-T / TAU_BIAS);
+      double a = exp(-T / SIM_TAU_BIAS);
       memcpy(beta0, se->beta, sizeof beta0);
       if (k > 0) {
         draw(s, se, SRC_RRW, k, 3, z);
@@ -321,6 +319,19 @@ void sim__sensor_sample(titop_sim *s, double t, const double *y) {
       se->held[0] = quantise((1.0 + se->sf[0]) * yi[0] + se->bias[0] + wn[0], se->quant[0]);
     }
   }
+}
+
+const sim_sensor *sim__sensor_at(const titop_sim *s, size_t out, double *period) {
+  if (!s || !(s->effects & TITOP_SIM_EFFECT_SENSORS)) return NULL;
+  for (size_t i = 0; i < s->nsens; i++) {
+    const sim_sensor *se = &s->sens[i];
+    if (out >= se->out0 && out < se->out0 + se->nout) {
+      if (!se->model) return NULL;
+      *period = se->rate > 0.0 ? 1.0 / se->rate : s->step;
+      return se;
+    }
+  }
+  return NULL;
 }
 
 /* The held measurements in place of the ideal readings (zero-order hold). */
