@@ -229,6 +229,28 @@ def main(argv):
         md += ["", "## Controller margins (disk-based and classical, loop-at-a-time, on the LFT)", "", mnote, "",
                "| " + " | ".join(mhead) + " |", "|" + "---|" * len(mhead)]
         md += ["| " + " | ".join(r) + " |" for r in mrows]
+    bg = res.get("budget", [])
+    brows = []
+    for b in [x for x in bg if x["sample"] == 0]:
+        xs = [x for x in bg if x["requirement"] == b["requirement"] and x["evaluated"]]
+        worst = max(xs, key=lambda x: x["frequency_domain_arcsec"]) if xs else None
+        brows.append([b["requirement"], b["phase"], b["index"], b["signal"], fmt(b["time_domain_arcsec"]),
+                      fmt(b["frequency_domain_arcsec"]), fmt(b["factor"], "%.3f"), b["worst_axis"] or "n/a",
+                      fmt(worst["frequency_domain_arcsec"]) if worst and len(xs) > 1 else "n/a",
+                      "%d" % (len([x for x in bg if x["requirement"] == b["requirement"]]) - 1),
+                      fmt(b["bound_arcsec"])])
+    bhead = ["requirement", "phase", "index", "signal", "time domain [arcsec]", "frequency domain [arcsec]", "factor",
+             "axis", "frequency domain, worst sample [arcsec]", "samples", "bound [arcsec]"]
+    bnote = ("Frequency-domain budget (titop_mission_budget, docs/mission.md 5.6): the closed loop of the phase's law "
+             "on the LFT driven by the sensors' random noise (star tracker and FGS NEA, gyro ARW, white density and bias "
+             "instability), the index's variance with its sampled weighting, times n_P(p) per axis, the Rayleigh factor "
+             "for the 2-axis LOS, 1 for RPE[pooled] (a windowed RMS). Not in the budget: sensor biases and the star "
+             "tracker's LFE, wheel imbalance and harmonics, friction, the array drives, environment torques, latency, "
+             "and the transients the time domain sees (slew, hand-over, sloshing).")
+    if brows:
+        md += ["", "## Time domain vs frequency-domain budget", "", bnote, "",
+               "| " + " | ".join(bhead) + " |", "|" + "---|" * len(bhead)]
+        md += ["| " + " | ".join(r) + " |" for r in brows]
     md += ["", "## Plots", ""] + ["### %s\n\n![%s](%s)\n" % (t, t, f) for f, t in PLOTS]
     atomic_write(os.path.join(d, "report.md"), "\n".join(md) + "\n")
 
@@ -251,6 +273,10 @@ def main(argv):
         h += ["</table>", "<h2>Controller margins (disk-based and classical, loop-at-a-time, on the LFT)</h2>",
               "<p>%s</p><table id=\"margins\"><tr>" % e(mnote) + "".join("<th>%s</th>" % e(x) for x in mhead) + "</tr>"]
         h += ["<tr>" + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>" for r in mrows]
+    if brows:
+        h += ["</table>", "<h2>Time domain vs frequency-domain budget</h2>",
+              "<p>%s</p><table id=\"budget\"><tr>" % e(bnote) + "".join("<th>%s</th>" % e(x) for x in bhead) + "</tr>"]
+        h += ["<tr>" + "".join("<td>%s</td>" % e(x) for x in r) + "</tr>" for r in brows]
     h += ["</table>", "<h2>Plots</h2>"]
     h += ["<h3>%s</h3><img src=\"%s\" alt=\"%s\">" % (e(t), e(f), e(t)) for f, t in PLOTS]
     h += ["</body></html>"]

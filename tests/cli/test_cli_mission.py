@@ -16,6 +16,8 @@ the wheels, flown in about a second. Oracles outside titop:
 - A user controller library (examples/c/pd_controller.c, reference=mission) flies the same
   mission: it tracks the guidance (the attitude error at the end below 1e-3 of the slew) and
   the report is written.
+- The margins and budget tables print results.json's numbers; the classical margins there are
+  bounded below by the disk-based ones; the budget's time-domain column is the compliance table's.
 - Bad scenario files give exit 1 naming the culprit; usage errors exit 2.
 Run by /usr/bin/python3 -m pytest with TITOP_CLI and TITOP_PD_CONTROLLER set (CTest cli.mission).
 With TITOP_MISSION_SPCM=1 (the normal build, not the sanitizer one) the SPCM's short timeline
@@ -111,6 +113,33 @@ def test_tables_equal_results(report):
         assert "| %s | %s | %s |" % (r["name"], r["phase"], r["index"]) in md
         assert "| %s | %s |" % (fmt(r["value_arcsec"]), fmt(r["bound_arcsec"])) in md
     assert re.search(r'<span id="science">%s</span>' % re.escape(fmt(res["science_time"], "%.1f")), html)
+
+
+def test_margins_and_budget_tables(report):
+    """results.json's classical margins are bounded below by the disk-based ones; the report's margins
+    and budget tables print results.json's numbers; each budget row's time-domain value is the
+    compliance table's."""
+    res = json.load(open(os.path.join(report, "results.json")))
+    html, md = check_complete(report)
+    for m in res["margins"]:
+        assert m["stable"]
+        assert m["classical_gm_up_db"] >= m["gain_margin_db"] and -m["classical_gm_down_db"] >= m["gain_margin_db"]
+        assert m["classical_pm_deg"] >= m["phase_margin_deg"] and m["delay_margin_s"] > 0
+    assert "Controller margins (disk-based and classical" in md and "bound the classical ones from below" in md
+    reqs = {r["name"]: r for r in res["requirements"]}
+    nominal = [b for b in res["budget"] if b["sample"] == 0]
+    assert sorted(b["requirement"] for b in nominal) == ["APE2", "APE3", "PDE3", "RPE2"]  # the wheel phases'
+    table = html.split('<table id="budget">')[1].split("</table>")[0]
+    rows = re.findall(r"<tr>(.*?)</tr>", table)[1:]  # after the header
+    assert len(rows) == len(nominal)
+    for b, row in zip(nominal, rows):
+        cells = re.findall(r"<td>(.*?)</td>", row)
+        assert b["evaluated"] and b["frequency_domain_arcsec"] > 0
+        assert b["time_domain_arcsec"] == reqs[b["requirement"]]["value_arcsec"]
+        assert cells[0] == b["requirement"] and cells[4] == fmt(b["time_domain_arcsec"])
+        assert cells[5] == fmt(b["frequency_domain_arcsec"]) and cells[10] == fmt(b["bound_arcsec"])
+        assert "| %s | %s |" % (fmt(b["time_domain_arcsec"]), fmt(b["frequency_domain_arcsec"])) in md
+    assert "Time domain vs frequency-domain budget" in md
 
 
 def order_stat(x, p):
