@@ -290,8 +290,9 @@ typedef struct titop_mission_budget_entry {
  *            (requirement of an analysed phase, sample), phase-major, then sample, then
  *            requirement in scenario order; those beyond cap are counted, not written; nout [out]
  *            the count.
- * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_SINGULAR (a LOS sensor blind to a rotation, an FSM
- *            that does not steer the LOS); TITOP_E_SPEC (no root angular acceleration output);
+ * Returns:   TITOP_OK; TITOP_W_REDUCTION_RESIDUAL (the plant's minimal realisation at 1e-6, as for
+ *            the margins, discarded more than round-off: the entries are written); TITOP_E_NULL;
+ *            TITOP_E_SINGULAR (a LOS sensor blind to a rotation, an FSM that does not steer the LOS); TITOP_E_SPEC (no root angular acceleration output);
  *            the errors of titop_spec_build, titop_lft_select_names (a sensor the LFT has not),
  *            titop_metrics_ss_var (TITOP_E_NOCONV: a variance that diverges, e.g. an APE with a
  *            free mode excited); TITOP_E_NOMEM.
