@@ -256,9 +256,11 @@ typedef struct titop_mission_budget_entry {
   size_t req;          /* the requirement (scenario index) */
   size_t phase;        /* its phase */
   size_t sample;       /* 0: the mission's parameter values; k >= 1: titop_lft_sample(seed, k - 1) */
-  int stable;          /* the closed loop is stable (else nothing below is evaluated) */
-  int evaluated;       /* 1: value computed; 0: the loop is unstable or the model has not the
-                          signal (LOS without a telescope) */
+  int stable;          /* the loop from the noise to this requirement's signal (its minimal
+                          realisation) is asymptotically stable; 0: unstable or a random walk (the
+                          gyro-propagated attitude about the LOS in an FGS phase), not evaluated */
+  int evaluated;       /* 1: value computed; 0: not stable, or the model has not the signal (LOS
+                          without a telescope) */
   double sigma[4];     /* standard deviation of the index (rad): axes x, y, z (attitude) or x, y (LOS);
                           [3] the 2-axis LOS per-axis equivalent sqrt((var_x + var_y) / 2) */
   double factor;       /* the probability factor applied to the worst axis's sigma */
