@@ -19,7 +19,7 @@ function(titop_add_test module concern)
 endfunction()
 
 # Every tests/<module>/test_<module>_<concern>.c is a test program (STYLE C7).
-foreach(module core lft elements assembly io fem analysis cli sim metrics mission)
+foreach(module core lft elements assembly io fem analysis cli sim metrics mission campaign)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_${module}_*.c)
   foreach(src ${test_sources})
     get_filename_component(stem ${src} NAME_WE)
@@ -141,6 +141,23 @@ if(TITOP_SYSTEM_PYTHON)
   add_test(NAME cli.mission COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_mission.py)
   set_tests_properties(cli.mission PROPERTIES LABELS "cli;mission;interop" ENVIRONMENT "${mission_env}")
+  # campaigns (issue 10): engines, shards, resume, failures, rerun, quantile statements
+  set(campaign_env "${sim_env}")
+  if(TITOP_HAVE_MPI)
+    list(APPEND campaign_env "TITOP_HAVE_MPI=1")
+  endif()
+  if(TITOP_SANITIZE)
+    list(APPEND campaign_env "TITOP_CAMPAIGN_SMALL=1")
+  endif()
+  add_test(NAME cli.campaign COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_campaign.py)
+  set_tests_properties(cli.campaign PROPERTIES LABELS "cli;campaign;interop" ENVIRONMENT "${campaign_env}")
+  # issue 9's verification campaign: the SPCM nominal and 50 dispersed missions, an hour on two
+  # cores: label `long`, left out of scripts/run_tests.sh (ctest -LE long); ctest -L long runs it
+  add_test(NAME mission.spcm_campaign COMMAND ${TITOP_SYSTEM_PYTHON} -m pytest -q -s -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_spcm_campaign.py)
+  set_tests_properties(mission.spcm_campaign PROPERTIES LABELS "long;mission;campaign" TIMEOUT 14400
+    ENVIRONMENT "${sim_env};TITOP_SPCM_CAMPAIGN_DIR=${CMAKE_BINARY_DIR}/spcm_campaign")
   add_test(NAME cli.octave COMMAND ${TITOP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_octave.py
     $<TARGET_FILE:titop_cli> ${CMAKE_CURRENT_BINARY_DIR}/cli_octave)
   set_tests_properties(cli.octave PROPERTIES LABELS "cli;interop" SKIP_RETURN_CODE 77)

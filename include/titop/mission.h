@@ -128,9 +128,12 @@ typedef struct titop_mission_design {
 /* titop_mission_new -- the scenario's mission on the spacecraft of spec at parameter values.
  * Purpose:   the simulation (titop_sim_new with every non-ideal effect of the spec), the mode
  *            manager of the scenario, and the baseline controller of each phase designed for
- *            this spacecraft: the phase's `controller` in the spec's simulation.controllers
+ *            the nominal spacecraft -- the given values of the varying parameters (wheel speeds,
+ *            array angles: known at run time), the uncertain ones at their nominal: a law is
+ *            designed once and flies every dispersed spacecraft (docs/mission.md 5.3) --
+ *            from the phase's `controller` in the spec's simulation.controllers
  *            (type "pid": bandwidth, damping, integrator_time, rolloff, notches, gains[0] the
- *            FSM loop bandwidth), its sensors and actuators from the scenario.
+ *            FSM loop bandwidth, gains[1] its PI zero), its sensors and actuators from the scenario.
  * Arguments: spec [in] (not kept); sc [in] (borrowed: it must outlive the mission); n, names,
  *            values [in] parameter values as titop_sim_new; out [out].
  * Returns:   TITOP_OK; the errors of titop_sim_new; TITOP_E_UNKNOWN_NAME (a phase's controller
@@ -277,7 +280,7 @@ typedef struct titop_mission_budget_entry {
  *            var_i = (1/pi) int_0^inf W(w) (G Q G^H)_ii dw (simulation.md C.3, the SAMPLED weights
  *            at the controller period: the samples the time domain judges) of the closed loop G
  *            of the phase's law on the LFT (the loop of titop_mission_margins, with the FSM loop
- *            f' = -w_f G_fsm^-1 LOS_m when the law drives it) from the sensors' random noise
+ *            fsm = w_f (s + w_i)/s^2 (-G_fsm^-1 LOS_m) when the law drives it) from the sensors' noise
  *            (docs/mission.md 5.6: star tracker and FGS NEA as white noise of intensity
  *            nea^2 T, T the sample period; gyro ARW sigma_v^2 and white density rho^2/2; gyro
  *            bias instability B as a Gauss-Markov process of 300 s, intensity 2 B^2 / 300) to the
@@ -292,8 +295,8 @@ typedef struct titop_mission_budget_entry {
  *            (requirement of an analysed phase, sample), phase-major, then sample, then
  *            requirement in scenario order; those beyond cap are counted, not written; nout [out]
  *            the count.
- * Returns:   TITOP_OK; TITOP_W_REDUCTION_RESIDUAL (the plant's minimal realisation at 1e-6, as for
- *            the margins, discarded more than round-off: the entries are written); TITOP_E_NULL;
+ * Returns:   TITOP_OK; TITOP_W_REDUCTION_RESIDUAL (the plant's reduction, as for the margins,
+ *            discarded more than round-off: the entries are written); TITOP_E_NULL;
  *            TITOP_E_SINGULAR (a LOS sensor blind to a rotation, an FSM that does not steer the LOS); TITOP_E_SPEC (no root angular acceleration output);
  *            the errors of titop_spec_build, titop_lft_select_names (a sensor the LFT has not),
  *            titop_metrics_ss_var (TITOP_E_NOCONV: a variance that diverges, e.g. an APE with a

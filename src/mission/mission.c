@@ -214,12 +214,13 @@ static titop_status make_law(titop_mission *m, const titop_spec *spec, size_t i,
     l->nnotch++;
   }
   const cJSON *g = spec__field(c, "gains");
-  l->wfsm = 0.0;
-  if (cJSON_GetArraySize(g) > 0) {
+  l->wfsm = l->wfsmi = 0.0; /* gains[0]: the FSM loop bandwidth, gains[1]: its PI zero (rad/s) */
+  for (int k = 0; k < 2 && k < cJSON_GetArraySize(g); k++) {
     spec_path q = p;
     spec__path_key(&q, "gains");
-    spec__path_index(&q, 0);
-    if ((st = spec__num(spec, cJSON_GetArrayItem(g, 0), &q, &l->wfsm)) < 0) return st;
+    spec__path_index(&q, (size_t)k);
+    if ((st = spec__num(spec, cJSON_GetArrayItem(g, k), &q, k ? &l->wfsmi : &l->wfsm)) < 0) return st;
+    if ((k ? l->wfsmi : l->wfsm) < 0.0) return spec__fail(spec, &q, TITOP_E_SPEC, "an FSM gain must be >= 0");
   }
   /* sensors: an attitude quaternion (<s>.q0), a rate (<s>.wx), a line of sight (<s>.thx, <s>.valid) */
   l->yq = l->yw = l->ylos = l->ylosv = SIZE_MAX;
@@ -292,6 +293,35 @@ void titop_mission_free(titop_mission *m) {
   free(m);
 }
 
+/* The spacecraft the baseline laws are designed for (docs/mission.md 5.3): the given values of the
+ * varying parameters (wheel speeds, array angles: known at run time), the uncertain ones at
+ * their nominal (a controller is designed once, then flies every dispersed spacecraft). *out
+ * NULL when no uncertain parameter is given: the flown spacecraft is the design's. */
+static titop_status design_sim(const titop_spec *spec, size_t n, const char *const *names, const double *values,
+                               titop_sim **out) {
+  titop_status st = TITOP_OK;
+  const char **dn = NULL;
+  double *dv = NULL;
+  size_t nd = 0, np = titop_spec_nparams(spec);
+  *out = NULL;
+  TITOP_TRY(titop__calloc(n + 1, sizeof *dn, &dn));
+  TITOP_TRY(titop__calloc(n + 1, sizeof *dv, &dv));
+  for (size_t i = 0; i < n; i++) {
+    int varying = 0;
+    for (size_t j = 0; j < np; j++) {
+      titop_param p;
+      if (titop_spec_get_param(spec, j, &p) == TITOP_OK && strcmp(p.name, names[i]) == 0)
+        varying = p.kind == TITOP_PARAM_VARYING;
+    }
+    if (varying) dn[nd] = names[i], dv[nd++] = values[i];
+  }
+  if (nd < n) TITOP_TRY(titop_sim_new(spec, nd, dn, dv, out));
+done:
+  free(dn);
+  free(dv);
+  return st;
+}
+
 titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc, size_t n, const char *const *names,
                                const double *values, titop_mission **out) {
   TITOP_ENTER();
@@ -301,6 +331,7 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
   titop_status st = TITOP_OK;
   titop_mission *m = NULL;
   unsigned char *is_thr = NULL;
+  titop_sim *dsim = NULL;
   double rate = 0.0;
   TITOP_TRY(titop__calloc(1, sizeof *m, &m));
   m->sc = sc;
@@ -350,7 +381,8 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
     }
   }
   titop__err_reset();
-  TITOP_TRY(mission__design(m->sim, is_thr, &m->design));
+  TITOP_TRY(design_sim(spec, n, names, values, &dsim));
+  TITOP_TRY(mission__design(dsim ? dsim : m->sim, is_thr, &m->design));
   TITOP_TRY(limits(m, spec));
   /* the laws, one rate */
   TITOP_TRY(titop__calloc(m->nph, sizeof *m->laws, &m->laws));
@@ -386,6 +418,7 @@ titop_status titop_mission_new(const titop_spec *spec, const titop_scenario *sc,
   m = NULL;
 done:
   free(is_thr);
+  titop_sim_free(dsim);
   titop_mission_free(m);
   return st;
 }
@@ -469,6 +502,8 @@ titop_status titop_mission_run(titop_mission *m) {
     done += k;
     if (m->progress) m->progress(m->progress_user, titop_sim_time(m->sim), nsteps * m->step);
   }
+  char why[1024] = ""; /* the failure's message: the evaluation below resets it */
+  if (m->run_status < 0) snprintf(why, sizeof why, "%s", titop_errmsg());
   size_t np = m->nph, nr = titop_scenario_nreqs(m->sc);
   double tend;
   TITOP_TRY(titop__calloc(np, sizeof *m->pstart, &m->pstart));
@@ -498,7 +533,7 @@ titop_status titop_mission_run(titop_mission *m) {
     }
     if (ok) m->science = fmax(0.0, m->pend[last] - m->pstart[last] - lat);
   }
-  if (m->run_status < 0) return m->run_status;
+  if (m->run_status < 0) return titop__err_set(m->run_status, "titop_mission_run", "%s", why);
 done:
   return st;
 }

@@ -14,8 +14,8 @@
  *
  * Closed loop: the generalised plant [z; y] = [0 P_z; N P_y] [w; u] (z the root attitude and the
  * LOS, y the sensors with the noise N w added, u the body torque and the FSM commands) closed by
- * the law with titop_lft_star. With an FSM the law is u_T = -K(y - [G_fsm f; 0]), f' = -w_f
- * G_fsm^-1 y_los, u_fsm = f (ctl_baseline.c in continuous time).
+ * the law with titop_lft_star. With an FSM the law is u_T = -K(y - [G_fsm f; 0]), u_fsm = f, f the
+ * PI-integrator w_f (s + w_i) / s^2 of -G_fsm^-1 y_los (ctl_baseline.c [ctl-fsm] in continuous time).
  * The value at the requirement's probability p: n_P(p) sigma per axis for APE, MPE, RPE[end],
  * RPE[centre], PDE; k_R(p) sqrt((var_x + var_y)/2) for the 2-axis LOS (Rayleigh, equal axes);
  * RPE[pooled] is itself a windowed RMS: sqrt(var) per axis, sqrt(var_x + var_y) for the LOS. */
@@ -99,21 +99,23 @@ static titop_status noise_ss(const noise *nz, size_t ny, titop_ss **out) {
 }
 
 /* The law as the star product's lower block: inputs the sensors y (na + 3), outputs u = [T; fsm].
- * States [f (nfsm); x_K]: f' = F y, x_K' = A_K x_K + B_K (y + M f), T = -(C_K x_K + D_K (y + M f)),
- * fsm = f, with M = [-G_fsm; 0] and F = [-w_f G_fsm^-1, 0]. */
+ * States [f (nfsm); x_K; I (nfsm when the FSM law has its PI zero w_i, else 0)]:
+ * f' = F y + w_f w_i I, I' = -G_fsm^-1 y_los, x_K' = A_K x_K + B_K (y + M f),
+ * T = -(C_K x_K + D_K (y + M f)), fsm = f, with M = [-G_fsm; 0] and F = [-w_f G_fsm^-1, 0]
+ * (ctl_baseline.c [ctl-fsm] in continuous time: C(s) = w_f (s + w_i) / s^2). */
 static titop_status law_ss(const mission_loop *lp, const ctl_law *l, const ctl_design *d, titop_ss **out) {
   titop_status st = TITOP_OK;
   titop_mat ak, bk, ck, dk;
-  size_t nk, ny = lp->na + 3, nf = lp->nfsm, n, nu = 3 + nf;
+  size_t nk, ny = lp->na + 3, nf = lp->nfsm, ni = nf && l->wfsmi > 0.0 ? nf : 0, n, nu = 3 + nf;
   titop_ss_dims(lp->K, &nk, NULL, NULL);
   titop_ss_get_abcd(lp->K, &ak, &bk, &ck, &dk);
-  n = nf + nk;
-  double *A = NULL, *B = NULL, *C = NULL, *D = NULL, M[6 * 2] = {0}, F[2 * 6] = {0};
+  n = nf + nk + ni;
+  double *A = NULL, *B = NULL, *C = NULL, *D = NULL, M[6 * 2] = {0}, F[2 * 6] = {0}, Gi[4] = {0};
   if (nf) {
     const double *G = d->Gfsm;
     double det = G[0] * G[3] - G[2] * G[1];
     if (!(fabs(det) > 0.0)) return titop__err_set(TITOP_E_SINGULAR, "titop_mission_budget", "the FSM does not steer the LOS (G_fsm singular)");
-    double Gi[4] = {G[3] / det, -G[1] / det, -G[2] / det, G[0] / det};
+    Gi[0] = G[3] / det, Gi[1] = -G[1] / det, Gi[2] = -G[2] / det, Gi[3] = G[0] / det;
     for (int r = 0; r < 2; r++)
       for (int c = 0; c < 2; c++) {
         M[r + ny * c] = -G[r + 2 * c];
@@ -125,6 +127,10 @@ static titop_status law_ss(const mission_loop *lp, const ctl_law *l, const ctl_d
     goto done;
   for (size_t i = 0; i < nf; i++)
     for (size_t j = 0; j < ny; j++) B[i + n * j] = F[i + 2 * j];
+  for (size_t i = 0; i < ni; i++) { /* the PI zero [ctl-fsm]: I' = -G_fsm^-1 y_los, f' += w_f w_i I */
+    for (size_t j = 0; j < 2; j++) B[nf + nk + i + n * j] = -Gi[i + 2 * j];
+    A[i + n * (nf + nk + i)] = l->wfsm * l->wfsmi;
+  }
   for (size_t i = 0; i < nk; i++) {
     for (size_t j = 0; j < nk; j++) A[nf + i + n * (nf + j)] = TITOP_MAT(&ak, i, j);
     for (size_t j = 0; j < nf; j++) { /* B_K M */

@@ -3,8 +3,8 @@
  * budget (mission_budget.c) share.
  *
  * Plant P(s): the LFT at the sample (its minimal realisation: the modes the loop does not see,
- * such as the wheels' null-space momentum and the translation, are removed), inputs the wheels'
- * motor torques through the allocation (T -> Tm = -A^+ T: body torques), outputs the phase's
+ * such as the wheels' null-space momentum and the translation, are removed; the quasi-static
+ * modes on their own scale, plant()), inputs the wheels' motor torques through the allocation (T -> Tm = -A^+ T: body torques), outputs the phase's
  * attitude sensor (STR.thx/y/z, sensor axes; with a LOS sensor FGS.thx/y the x, y errors through
  * G_los^-1 and z from the integrated gyro rate, as the law estimates them) and rate sensor. For
  * the budget the plant also has the FSM commands as inputs (a phase that drives them) and the
@@ -25,11 +25,56 @@
 #include "mission_internal.h"
 #include "titop/channels.h"
 #include "titop/lft.h"
+#include "titop/modred.h"
 
-/* Algorithmic constants: the relative tolerance of the plant's minimal realisation. Below it the
- * free-floating SPCM keeps modes at |s| < 1e-12 (the wheel speeds' null space, an array turning
- * freely about its drive) that a stability test calls unstable. */
-#define MINREAL_TOL 1e-6
+/* Algorithmic constants: the plant's reduction (plant()): one tolerance for the whole free-floating
+ * model is either too loose or too tight: at 1e-6 relative it cut part of a sloshing mode's
+ * coupling on a sampled SPCM (its closed-loop pole moved to +1.1e-3 + 0.162j, stable in the
+ * unreduced model), and below 1e-7 it left quasi-static modes at |s| < 1e-7 that the stability
+ * test calls unstable. So the modes below SLOW_W (the rigid body, the drifts: nothing physical of
+ * the loop is that slow, the lowest closed-loop pole being the integrator's 1 / T_i) are reduced
+ * on their own scale at SLOW_TOL, the rest at the default tolerance (round-off). */
+#define SLOW_W 1e-5   /* rad/s */
+#define SLOW_TOL 1e-6 /* relative to the slow part */
+
+/* *out = the loop's plant: P minimal at round-off, then its modes with |s| <= SLOW_W
+ * (titop_modred_modal's block-diagonal split, P = P_slow + P_fast) made minimal at SLOW_TOL. */
+static titop_status plant(const titop_ss *P, titop_ss **out) {
+  titop_status st = TITOP_OK;
+  titop_ss *Pr = NULL, *Ps = NULL, *Pf = NULL, *Psm = NULL;
+  double *A = NULL, *B = NULL, *C = NULL, *D = NULL;
+  titop_mat a1, b1, c1, d1, a2, b2, c2, d2;
+  size_t n1, n2, n, nu, ny;
+  TITOP_TRY(titop_ss_minreal(P, 0.0, &Pr, NULL));
+  TITOP_TRY(titop_modred_modal(Pr, 0.0, SLOW_W, 0, &Ps));
+  TITOP_TRY(titop_modred_modal(Pr, nextafter(SLOW_W, INFINITY), INFINITY, 0, &Pf));
+  TITOP_TRY(titop_ss_minreal(Ps, SLOW_TOL, &Psm, NULL));
+  TITOP_TRY(titop_ss_get_abcd(Psm, &a1, &b1, &c1, &d1));
+  TITOP_TRY(titop_ss_get_abcd(Pf, &a2, &b2, &c2, &d2));
+  n1 = a1.rows, n2 = a2.rows, n = n1 + n2, nu = b2.cols, ny = c2.rows;
+  TITOP_TRY(titop__calloc(n * n + 1, sizeof *A, &A));
+  TITOP_TRY(titop__calloc(n * nu + 1, sizeof *B, &B));
+  TITOP_TRY(titop__calloc(ny * n + 1, sizeof *C, &C));
+  TITOP_TRY(titop__calloc(ny * nu + 1, sizeof *D, &D));
+  for (size_t j = 0; j < n1; j++) /* [A_s 0; 0 A_f], [B_s; B_f], [C_s C_f], D once */
+    for (size_t i = 0; i < n1; i++) A[i + n * j] = a1.data[i + a1.ld * j];
+  for (size_t j = 0; j < n2; j++)
+    for (size_t i = 0; i < n2; i++) A[n1 + i + n * (n1 + j)] = a2.data[i + a2.ld * j];
+  for (size_t j = 0; j < nu; j++) {
+    for (size_t i = 0; i < n1; i++) B[i + n * j] = b1.data[i + b1.ld * j];
+    for (size_t i = 0; i < n2; i++) B[n1 + i + n * j] = b2.data[i + b2.ld * j];
+    for (size_t i = 0; i < ny; i++) D[i + ny * j] = d2.data[i + d2.ld * j];
+  }
+  for (size_t i = 0; i < ny; i++) {
+    for (size_t j = 0; j < n1; j++) C[i + ny * j] = c1.data[i + c1.ld * j];
+    for (size_t j = 0; j < n2; j++) C[i + ny * (n1 + j)] = c2.data[i + c2.ld * j];
+  }
+  st = titop_ss_new(n, nu, ny, A, B, C, D, out);
+done:
+  titop_ss_free(Pr), titop_ss_free(Ps), titop_ss_free(Pf), titop_ss_free(Psm);
+  free(A), free(B), free(C), free(D);
+  return st;
+}
 
 /* A SISO section in state space (at most 2 states). */
 typedef struct sec {
@@ -233,9 +278,9 @@ titop_status mission__loop_plant(const mission_loop *lp, const titop_mission *m,
     st = titop_lft_eval_values(lp->plant, vals, &P);
   }
   if (st < 0) return st;
-  st = titop_ss_minreal(P, MINREAL_TOL, out, NULL);
+  titop_status sr = plant(P, out);
   titop_ss_free(P);
-  return st;
+  return sr < 0 ? sr : st > 0 ? st : sr;
 }
 
 void mission__loop_free(mission_loop *lp) {
