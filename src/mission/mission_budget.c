@@ -30,6 +30,7 @@
 #include "titop/lft.h"
 #include "titop/metrics.h"
 #include "titop/modred.h"
+#include "titop/norms.h"
 #include "titop/spec.h"
 
 /* Algorithmic constants: the relative tolerance of the variance integrals (titop_metrics_ss_var);
@@ -38,9 +39,9 @@
 #define VAR_RELTOL 1e-5 /* the sampled weights' narrow aliasing dips at multiples of 2 pi / ts beyond the
                            breakpoints hold the SPCM's LOS RPE and PDE estimates at a few 1e-6 */
 #define MAXNOISE 9
-#define CL_MINREAL_TOL 0    /* the signal loop's minimal realisation: round-off only (1e-6 moved the
-                               SPCM's coarse APE y by 1.7 %) */
 #define CL_WMAX_NYQ 100.0   /* modes above this many Nyquist frequencies pi/ts are truncated */
+#define SLOW_SHARE 1e-6     /* a quasi-static mode's random walk over 1/MISSION_SLOW_W s below this share
+                               of a signal's variance is dropped */
 
 /* The noise of a loop's sensors: N (inputs w, outputs the na + 3 sensor channels), intensities q. */
 typedef struct noise {
@@ -55,7 +56,8 @@ static titop_status noise_ss(const noise *nz, size_t ny, titop_ss **out);
 static titop_status law_ss(const mission_loop *lp, const ctl_law *l, const ctl_design *d, titop_ss **out);
 static titop_status closed_loop(const mission_loop *lp, const titop_ss *P, const titop_ss *N, const titop_ss *B,
                                 titop_ss **out);
-static titop_status signal_loop(const titop_ss *G, size_t n, const size_t *sel, double ts, titop_ss **out, int *stable);
+static titop_status signal_loop(const titop_ss *G, size_t n, const size_t *sel, const double *q, double ts,
+                               titop_ss **out, int *stable);
 
 /* Add a white input of intensity q into sensor channel ch (ny channels). */
 static size_t add_input(noise *nz, size_t ny, size_t ch, double q, int gm) {
@@ -182,37 +184,89 @@ done:
   return st;
 }
 
-/* The closed loop G from the noise to the n outputs sel (a requirement's signal), reduced: its
- * minimal realisation (what the noise does not reach or the signal does not see is removed: the
- * root attitude's integrators duplicate the plant's rigid-body states, x_int - theta having no
- * input; the gyro-propagated attitude about the LOS of an FGS phase drifts, but the LOS does not
- * see it), then the modes above CL_WMAX_NYQ Nyquist frequencies truncated (the held noise's PSD
- * falls as sinc^2(w T / 2) there: the white model does not hold). stable: every pole of the
- * result has zeta > 0 (a random walk, e.g. the APE about the LOS in an FGS phase, is not). */
-static titop_status signal_loop(const titop_ss *G, size_t n, const size_t *sel, double ts, titop_ss **out, int *stable) {
+/* The closed loop G from the noise to the n outputs sel (a requirement's signal), reduced: made
+ * minimal as the plant (mission__loop_reduce: round-off, the quasi-static part on its own scale;
+ * what the noise does not reach or the signal does not see goes: the root attitude's integrators
+ * duplicate the plant's rigid-body states, x_int - theta having no input; in an FGS phase the
+ * gyro-propagated attitude about the LOS drifts, but the LOS does not see it), then the modes above
+ * CL_WMAX_NYQ Nyquist frequencies truncated (the held noise's PSD falls as sinc^2(w T / 2) there:
+ * the white model does not hold). stable: every pole left has zeta > 0 and is not quasi-static
+ * (|s| > MISSION_SLOW_W): a random walk, e.g. the APE about the LOS in an FGS phase, is not. */
+static titop_status signal_loop(const titop_ss *G, size_t n, const size_t *sel, const double *q, double ts,
+                               titop_ss **out, int *stable) {
   titop_status st = TITOP_OK;
   titop_lft *Gl = NULL, *Gs = NULL;
-  titop_ss *S = NULL, *Sm = NULL;
-  double *wn = NULL, *zeta = NULL;
-  size_t nu = 0, nx = 0, nm = 0, *ii = NULL;
+  titop_ss *S = NULL, *Sm = NULL, *Sq = NULL, *Sslow = NULL;
+  double *b = NULL, *d = NULL;
+  size_t nu = 0, nx = 0, *ii = NULL;
+  titop_mat am, bm, cm, dm;
   titop_ss_dims(G, NULL, &nu, NULL);
   TITOP_TRY(titop__calloc(nu + 1, sizeof *ii, &ii));
   for (size_t j = 0; j < nu; j++) ii[j] = j;
   TITOP_TRY(titop_lft_new_ss(G, &Gl));
   TITOP_TRY(titop_lft_select(Gl, n, sel, nu, ii, &Gs));
   TITOP_TRY(titop_lft_nominal(Gs, &S));
-  TITOP_TRY(titop_ss_minreal(S, CL_MINREAL_TOL, &Sm, NULL));
-  TITOP_TRY(titop_modred_modal(Sm, 0.0, CL_WMAX_NYQ * 3.14159265358979323846 / ts, 0, out));
-  titop_ss_dims(*out, &nx, NULL, NULL);
-  TITOP_TRY(titop__calloc(nx + 1, sizeof *wn, &wn));
-  TITOP_TRY(titop__calloc(nx + 1, sizeof *zeta, &zeta));
-  TITOP_TRY(titop_ss_damp(*out, &nm, wn, zeta));
-  *stable = 1;
-  for (size_t i = 0; i < nm; i++) *stable &= zeta[i] > 0.0;
+  TITOP_TRY(mission__loop_reduce(S, &Sm));
+  /* unit-intensity inputs: B and D scaled by sqrt(q_j) */
+  TITOP_TRY(titop_ss_get_abcd(Sm, &am, &bm, &cm, &dm));
+  nx = am.rows;
+  TITOP_TRY(titop__calloc(nx * nu + 1, sizeof *b, &b));
+  TITOP_TRY(titop__calloc(n * nu + 1, sizeof *d, &d));
+  for (size_t j = 0; j < nu; j++) {
+    for (size_t i = 0; i < nx; i++) b[i + nx * j] = TITOP_MAT(&bm, i, j) * sqrt(q[j]);
+    for (size_t i = 0; i < n; i++) d[i + n * j] = TITOP_MAT(&dm, i, j) * sqrt(q[j]);
+  }
+  {
+    double *c = NULL;
+    TITOP_TRY(titop__calloc(n * nx + 1, sizeof *c, &c));
+    for (size_t j = 0; j < nx; j++)
+      for (size_t i = 0; i < n; i++) c[i + n * j] = TITOP_MAT(&cm, i, j);
+    double *a = NULL;
+    if ((st = titop__calloc(nx * nx + 1, sizeof *a, &a)) >= 0) {
+      for (size_t j = 0; j < nx; j++)
+        for (size_t i = 0; i < nx; i++) a[i + nx * j] = TITOP_MAT(&am, i, j);
+      st = titop_ss_new(nx, nu, n, a, b, c, d, &Sq);
+    }
+    free(a), free(c);
+    if (st < 0) goto done;
+  }
+  /* the quasi-static modes left (|s| <= MISSION_SLOW_W): a random walk of diffusion C_s B_s, kept
+   * (the signal is not stationary) when over 1/MISSION_SLOW_W s it would add more than SLOW_SHARE
+   * of the rest's variance, else dropped (a cancellation the reduction did not see, e.g. the
+   * gyro-propagated attitude about the LOS under the FSM's type-2 loop) */
+  TITOP_TRY(titop_modred_modal(Sq, 0.0, MISSION_SLOW_W, 0, &Sslow));
+  TITOP_TRY(titop_modred_modal(Sq, nextafter(MISSION_SLOW_W, INFINITY), CL_WMAX_NYQ * 3.14159265358979323846 / ts, 0, out));
+  {
+    titop_mat as, bs, cs;
+    double h2 = 0.0, walk = 0.0;
+    TITOP_TRY(titop_ss_get_abcd(Sslow, &as, &bs, &cs, NULL));
+    for (size_t i = 0; i < n; i++)
+      for (size_t j = 0; j < nu; j++) {
+        double v = 0.0;
+        for (size_t k = 0; k < as.rows; k++) v += TITOP_MAT(&cs, i, k) * TITOP_MAT(&bs, k, j);
+        walk += v * v;
+      }
+    TITOP_TRY(titop_norm_h2(*out, &h2));
+    *stable = !(walk / MISSION_SLOW_W > SLOW_SHARE * h2 * h2);
+  }
+  { /* and no unstable mode in the rest */
+    size_t nr = 0, nm = 0;
+    double *wn = NULL, *zeta = NULL;
+    titop_ss_dims(*out, &nr, NULL, NULL);
+    if ((st = titop__calloc(nr + 1, sizeof *wn, &wn)) >= 0 && (st = titop__calloc(nr + 1, sizeof *zeta, &zeta)) >= 0 &&
+        (st = titop_ss_damp(*out, &nm, wn, zeta)) >= 0)
+      for (size_t i = 0; i < nm; i++) *stable &= zeta[i] > 0.0;
+    free(wn), free(zeta);
+    if (st < 0) goto done;
+  }
 done:
   titop_lft_free(Gl), titop_lft_free(Gs);
-  titop_ss_free(S), titop_ss_free(Sm);
-  free(ii), free(wn), free(zeta);
+  titop_ss_free(S), titop_ss_free(Sm), titop_ss_free(Sq), titop_ss_free(Sslow);
+  free(ii), free(b), free(d);
+  if (st < 0) {
+    titop_ss_free(*out);
+    *out = NULL;
+  }
   return st;
 }
 
@@ -227,15 +281,14 @@ static titop_status budget_req(const mission_loop *lp, const titop_scenario_req 
   int att = r->signal == TITOP_SIGNAL_ATTITUDE;
   size_t o0 = att ? 0 : lp->natt, ns = att ? lp->natt : lp->nlos, sel[3];
   if (ns == 0) return TITOP_OK; /* the model has not this signal: not evaluated */
-  double var[3] = {0, 0, 0}, err[3] = {0, 0, 0}, Q[MAXNOISE * MAXNOISE] = {0}, kg, kr;
+  double var[3] = {0, 0, 0}, err[3] = {0, 0, 0}, kg, kr;
   size_t all[3] = {0, 1, 2};
   for (size_t a = 0; a < ns; a++) sel[a] = o0 + a;
-  for (size_t j = 0; j < nz->nw; j++) Q[j + nz->nw * j] = nz->q[j];
   titop_status st = TITOP_OK;
   titop_ss *S = NULL;
   if (nz->nw) {
-    if ((st = signal_loop(G, ns, sel, ts, &S, &e->stable)) < 0) return st;
-    if (e->stable) st = titop_metrics_ss_var(&s, S, ns, all, Q, NULL, NULL, VAR_RELTOL, var, err);
+    if ((st = signal_loop(G, ns, sel, nz->q, ts, &S, &e->stable)) < 0) return st;
+    if (e->stable) st = titop_metrics_ss_var(&s, S, ns, all, NULL, NULL, NULL, VAR_RELTOL, var, err);
     titop_ss_free(S);
     if (st >= 0 && !e->stable) return TITOP_OK;
   }

@@ -158,5 +158,11 @@ titop_status mission__loop_new(const char *func, const titop_mission *m, const t
 titop_status mission__loop_plant(const mission_loop *lp, const titop_mission *m, const titop_lft *full, size_t k,
                                  uint64_t seed, double *vals, titop_ss **P);
 void mission__loop_free(mission_loop *lp);
+/* Below this natural frequency (rad/s) a mode is quasi-static: the rigid body, the drifts (no
+ * physical mode of the loops is that slow; the slowest closed-loop pole is an integrator's 1/T_i). */
+#define MISSION_SLOW_W 1e-5
+/* *out = P minimal at round-off, then its modes with |s| <= MISSION_SLOW_W (titop_modred_modal's
+ * block-diagonal split, P = P_slow + P_fast) made minimal on their own scale at 1e-6. */
+titop_status mission__loop_reduce(const titop_ss *P, titop_ss **out);
 
 #endif

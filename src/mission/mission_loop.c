@@ -4,7 +4,7 @@
  *
  * Plant P(s): the LFT at the sample (its minimal realisation: the modes the loop does not see,
  * such as the wheels' null-space momentum and the translation, are removed; the quasi-static
- * modes on their own scale, plant()), inputs the wheels' motor torques through the allocation (T -> Tm = -A^+ T: body torques), outputs the phase's
+ * modes on their own scale, mission__loop_reduce), inputs the wheels' motor torques through the allocation (T -> Tm = -A^+ T: body torques), outputs the phase's
  * attitude sensor (STR.thx/y/z, sensor axes; with a LOS sensor FGS.thx/y the x, y errors through
  * G_los^-1 and z from the integrated gyro rate, as the law estimates them) and rate sensor. For
  * the budget the plant also has the FSM commands as inputs (a phase that drives them) and the
@@ -27,19 +27,17 @@
 #include "titop/lft.h"
 #include "titop/modred.h"
 
-/* Algorithmic constants: the plant's reduction (plant()): one tolerance for the whole free-floating
+/* Algorithmic constants: the plant's reduction (mission__loop_reduce): one tolerance for the whole free-floating
  * model is either too loose or too tight: at 1e-6 relative it cut part of a sloshing mode's
  * coupling on a sampled SPCM (its closed-loop pole moved to +1.1e-3 + 0.162j, stable in the
  * unreduced model), and below 1e-7 it left quasi-static modes at |s| < 1e-7 that the stability
  * test calls unstable. So the modes below SLOW_W (the rigid body, the drifts: nothing physical of
  * the loop is that slow, the lowest closed-loop pole being the integrator's 1 / T_i) are reduced
  * on their own scale at SLOW_TOL, the rest at the default tolerance (round-off). */
-#define SLOW_W 1e-5   /* rad/s */
-#define SLOW_TOL 1e-6 /* relative to the slow part */
+#define SLOW_W MISSION_SLOW_W /* rad/s (mission_internal.h) */
+#define SLOW_TOL 1e-6          /* relative to the slow part */
 
-/* *out = the loop's plant: P minimal at round-off, then its modes with |s| <= SLOW_W
- * (titop_modred_modal's block-diagonal split, P = P_slow + P_fast) made minimal at SLOW_TOL. */
-static titop_status plant(const titop_ss *P, titop_ss **out) {
+titop_status mission__loop_reduce(const titop_ss *P, titop_ss **out) {
   titop_status st = TITOP_OK;
   titop_ss *Pr = NULL, *Ps = NULL, *Pf = NULL, *Psm = NULL;
   double *A = NULL, *B = NULL, *C = NULL, *D = NULL;
@@ -278,7 +276,7 @@ titop_status mission__loop_plant(const mission_loop *lp, const titop_mission *m,
     st = titop_lft_eval_values(lp->plant, vals, &P);
   }
   if (st < 0) return st;
-  titop_status sr = plant(P, out);
+  titop_status sr = mission__loop_reduce(P, out);
   titop_ss_free(P);
   return sr < 0 ? sr : st > 0 ? st : sr;
 }
