@@ -51,6 +51,7 @@ typedef struct noise {
   double a[3], b[3 * MAXNOISE], c[6 * 3]; /* Gauss-Markov states: A diagonal, B (ng x nw), C ((na+3) x ng) */
 } noise;
 
+static void add_input(noise *nz, size_t ny, size_t ch, double q, int gm);
 static void noise_model(const titop_mission *m, const mission_loop *lp, noise *nz);
 static titop_status noise_ss(const noise *nz, size_t ny, titop_ss **out);
 static titop_status law_ss(const mission_loop *lp, const ctl_law *l, const ctl_design *d, titop_ss **out);
@@ -60,7 +61,7 @@ static titop_status signal_loop(const titop_ss *G, size_t n, const size_t *sel, 
                                titop_ss **out, int *stable);
 
 /* Add a white input of intensity q into sensor channel ch (ny channels). */
-static size_t add_input(noise *nz, size_t ny, size_t ch, double q, int gm) {
+static void add_input(noise *nz, size_t ny, size_t ch, double q, int gm) {
   size_t j = nz->nw++;
   nz->q[j] = q;
   if (gm) { /* through 1/(s + 1/tau) */
@@ -71,7 +72,6 @@ static size_t add_input(noise *nz, size_t ny, size_t ch, double q, int gm) {
   } else {
     nz->d[ch + ny * j] = 1.0;
   }
-  return j;
 }
 
 static void noise_model(const titop_mission *m, const mission_loop *lp, noise *nz) {
