@@ -24,7 +24,8 @@
  *   titop_mission_history(M, &data, &nrow, &n)       the mission channels (names: titop_mission_channel)
  *   titop_mission_nreqs(M), titop_mission_get_result(M, i, &r)   compliance of each requirement
  *   titop_mission_get_design(M, &d)                  what the baseline laws know of the spacecraft
- *   titop_mission_margins(M, spec, n, seed, cap, out, &nout)   disk margins of the laws on the LFT
+ *   titop_mission_margins(M, spec, n, seed, cap, out, &nout)   disk and classical margins of the laws on the LFT
+ *   titop_mission_budget(M, spec, n, seed, cap, out, &nout)    frequency-domain pointing budget of the laws
  *   titop_mission_phase_time(M, i, &t0, &t1), titop_mission_science_time(M)
  */
 #ifndef TITOP_MISSION_H
@@ -214,28 +215,106 @@ typedef struct titop_mission_margin {
   double gm_db[3], pm_deg[3]; /* their disk-based gain (dB, the smaller side) and phase (deg) margins */
   double w[3];         /* critical frequencies, rad/s */
   double multi_alpha, multi_gm_db, multi_pm_deg; /* all three axes perturbed at once */
+  /* classical margins of the same loops, axis i broken and the other two closed (titop_margins_siso) */
+  double cgm_up_db[3];   /* gain-increase margin, dB (> 0; INFINITY: no phase crossing above 1) */
+  double cgm_down_db[3]; /* gain-reduction margin, dB (< 0; -INFINITY: no phase crossing below 1) */
+  double w_gm_up[3], w_gm_down[3]; /* their phase-crossover frequencies, rad/s (NAN: none) */
+  double cpm_deg[3];     /* phase margin, deg, the gain crossing's of smallest |PM| (INFINITY: none) */
+  double w_pm[3];        /* its gain-crossover frequency, rad/s */
+  double dm[3];          /* delay margin, s: the smallest extra loop delay that destabilises */
 } titop_mission_margin;
 
-/* titop_mission_margins -- disk margins of the baseline laws on the LFT of the spec.
+/* titop_mission_margins -- disk and classical margins of the baseline laws on the LFT of the spec.
  * Purpose:   for each phase driven by the wheels (thruster phases are pulse-modulated: not
  *            analysed), at the mission's parameter values and at nsamples sampled spacecraft
  *            (titop_lft_sample(seed, k)): the loop broken at the body torque, plant the LFT
  *            from the wheels (through the allocation) to the phase's attitude and rate sensors,
  *            controller the law in continuous time (PID, roll-off, notches, the hold's delay
- *            e^{-s ts/2} by a Pade approximant), disk margins by titop_margins_disk. The
- *            disk-based gain and phase margins bound the classical ones from below.
+ *            e^{-s ts/2} by a Pade approximant); disk margins by titop_margins_disk; per axis
+ *            the classical margins of L_i = 1/S_ii - 1 (axis i broken at the plant input, the
+ *            other two closed) by titop_margins_siso: gain margins 1/|L_i| at the phase
+ *            crossings (the nearest above and below 1), phase margin pi + arg L_i(jw_pm) at
+ *            |L_i| = 1, delay margin PM/w_pm. The disk-based gain and phase margins bound the
+ *            classical ones from below: cgm_up_db >= gm_db, -cgm_down_db >= gm_db (balanced
+ *            disk), |cpm_deg| >= pm_deg (docs/mission.md 5.5).
  * Arguments: m [in]; spec [in] the spec the mission was made from; nsamples [in]; seed [in];
  *            cap [in] capacity of out; out [out] (nphases_analysed x (nsamples + 1) entries,
  *            phase-major; those beyond cap are counted but not written); nout [out] the count.
  * Returns:   TITOP_OK; TITOP_E_NULL; TITOP_E_SINGULAR (a LOS sensor blind to a rotation); the
  *            errors of titop_spec_build, titop_lft_select_names (a sensor
  *            the LFT has not), titop_margins_disk; TITOP_E_NOMEM.
- * Method:    docs/mission.md section 5.5. Cost: one titop_spec_build, then per sample one LFT
- *            evaluation and one disk-margin computation (O(n^3)).
- * Verified:  tests/mission/test_mission_run.c (a rigid bus: the margins of the continuous PD loop
- *            in closed form). */
+ * Method:    docs/mission.md section 5.5 (the loop: src/mission/mission_loop.c, shared with
+ *            titop_mission_budget). Cost: one titop_spec_build, then per sample one LFT
+ *            evaluation, one disk-margin computation and three titop_margins_siso (O(n^3) each).
+ * Ownership: caller's array. Thread safe (no shared state).
+ * Verified:  tests/mission/test_mission_run.c test_margins (a rigid bus: the disk margins of the
+ *            continuous PID loop in closed form; the classical phase margin at the analytic gain
+ *            crossover, the gain margins at the phase crossings of the PID and the Pade delay,
+ *            the delay margin PM/w; classical >= disk-based on every sample). */
 TITOP_API titop_status titop_mission_margins(const titop_mission *m, const titop_spec *spec, size_t nsamples,
                                              uint64_t seed, size_t cap, titop_mission_margin *out, size_t *nout);
+
+/* The frequency-domain budget of one requirement at one spacecraft (titop_mission_budget). */
+typedef struct titop_mission_budget_entry {
+  size_t req;          /* the requirement (scenario index) */
+  size_t phase;        /* its phase */
+  size_t sample;       /* 0: the mission's parameter values; k >= 1: titop_lft_sample(seed, k - 1) */
+  int stable;          /* the loop from the noise to this requirement's signal (its minimal
+                          realisation) is asymptotically stable; 0: unstable or a random walk (the
+                          gyro-propagated attitude about the LOS in an FGS phase), not evaluated */
+  int evaluated;       /* 1: value computed; 0: not stable, or the model has not the signal (LOS
+                          without a telescope) */
+  double sigma[4];     /* standard deviation of the index (rad): axes x, y, z (attitude) or x, y (LOS);
+                          [3] the 2-axis LOS per-axis equivalent sqrt((var_x + var_y) / 2) */
+  double factor;       /* the probability factor applied to the worst axis's sigma */
+  double value;        /* factor x sigma of the worst selected axis, rad (NAN when not evaluated) */
+  size_t worst_axis;   /* 0 x, 1 y, 2 z, 3 the 2-axis LOS */
+  double bound;        /* the requirement's bound, rad */
+  double relerr;       /* the largest relative error estimate of the variance integrals */
+} titop_mission_budget_entry;
+
+/* titop_mission_budget -- the frequency-domain pointing budget of the baseline laws.
+ * Purpose:   for each requirement on the attitude or the LOS of a phase driven by the wheels,
+ *            at the mission's parameter values and at nsamples sampled spacecraft
+ *            (titop_lft_sample(seed, k)), without simulation: the variance of its index
+ *            var_i = (1/pi) int_0^inf W(w) (G Q G^H)_ii dw (simulation.md C.3, the SAMPLED weights
+ *            at the controller period: the samples the time domain judges) of the closed loop G
+ *            of the phase's law on the LFT (the loop of titop_mission_margins, with the FSM loop
+ *            fsm = w_f (s + w_i)/s^2 (-G_fsm^-1 LOS_m) when the law drives it) from the sensors' noise
+ *            (docs/mission.md 5.6: star tracker and FGS NEA as white noise of intensity
+ *            nea^2 T, T the sample period; gyro ARW sigma_v^2 and white density rho^2/2; gyro
+ *            bias instability B as a Gauss-Markov process of 300 s, intensity 2 B^2 / 300) to the
+ *            root's attitude and the LOS; the value at the requirement's probability p:
+ *            n_P(p) sigma per axis (titop_metrics_gauss_factor), k_R(p) sqrt((var_x + var_y)/2)
+ *            for the 2-axis LOS (titop_metrics_rayleigh_factor, equal axes assumed), and for
+ *            RPE[pooled], itself a windowed RMS, sqrt(var) (LOS: sqrt(var_x + var_y)). Sensor
+ *            biases, the LFE, wheel disturbances and the other deterministic effects are not
+ *            included (docs/mission.md 5.6 lists them).
+ * Arguments: m [in] a mission (run or not); spec [in] the spec the mission was made from;
+ *            nsamples [in]; seed [in]; cap [in] capacity of out; out [out] one entry per
+ *            (requirement of an analysed phase, sample), phase-major, then sample, then
+ *            requirement in scenario order; those beyond cap are counted, not written; nout [out]
+ *            the count.
+ * Returns:   TITOP_OK; TITOP_W_REDUCTION_RESIDUAL (the plant's reduction, as for the margins,
+ *            discarded more than round-off: the entries are written); TITOP_E_NULL;
+ *            TITOP_E_SINGULAR (a LOS sensor blind to a rotation, an FSM that does not steer the LOS); TITOP_E_SPEC (no root angular acceleration output);
+ *            the errors of titop_spec_build, titop_lft_select_names (a sensor the LFT has not),
+ *            titop_metrics_ss_var (TITOP_E_NOCONV: a variance that diverges, e.g. an APE with a
+ *            free mode excited); TITOP_E_NOMEM.
+ * Method:    the loop of src/mission/mission_loop.c with the root attitude (<root>.P.al*
+ *            integrated twice) and LOS outputs and the FSM inputs; the generalised plant
+ *            [0 P_z; N P_y] closed by the law with titop_lft_star; titop_metrics_ss_var with
+ *            Q = diag(intensities) (docs/metrics.md).
+ * Cost:      one titop_spec_build; per phase and sample one LFT evaluation and minimal
+ *            realisation, O(n^3), and per requirement one titop_metrics_ss_var (10^3 to 10^5
+ *            frequencies at O(n) each after an O(n^3) transformation).
+ * Ownership: caller's array. Thread safe (no shared state).
+ * Verified:  tests/mission/test_mission_budget.c (rigid bus with star-tracker NEA: the APE
+ *            variance equals the Lyapunov solution of the closed-form PID/Pade loop to 1e-6;
+ *            APE, RPE[pooled], PDE against a simulation of that linear loop driven by the held
+ *            noise, within 5 batch-means standard errors). */
+TITOP_API titop_status titop_mission_budget(const titop_mission *m, const titop_spec *spec, size_t nsamples,
+                                            uint64_t seed, size_t cap, titop_mission_budget_entry *out, size_t *nout);
 
 /* titop_mission_nreqs, titop_mission_get_result -- the compliance table after the run.
  * Returns TITOP_OK; TITOP_E_NULL; TITOP_E_ARG (i out of range); TITOP_E_MISUSE (not run). */
