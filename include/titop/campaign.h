@@ -87,9 +87,12 @@ TITOP_API titop_status titop_campaign_draw(const titop_campaign *c, uint64_t k, 
  * the campaign). A mission campaign: per requirement `<name>` (the value, rad; NaN when not
  * evaluated) and `<name>.pass` (1/0), then `<phase>.start` per phase (s; NaN when not reached),
  * `science_time` (s) and `all_pass` (1/0). A linear campaign: per analysed phase `<phase>.stable`
- * (1/0), `<phase>.gm_db`, `<phase>.pm_deg`, `<phase>.disk_alpha` (the smallest over the three
- * axes, loop-at-a-time), `<phase>.multi_alpha`, then `all_pass` (every phase stable with at least
- * 6 dB and 30 deg). column returns NULL for i out of range. column_sense: +1 when a larger value
+ * (1/0), the disk-based `<phase>.gm_db`, `<phase>.pm_deg`, `<phase>.disk_alpha` (the smallest over
+ * the three axes, loop-at-a-time), `<phase>.multi_alpha`, the classical `<phase>.classical_pm_deg`
+ * and `<phase>.delay_margin_s` (smallest over the axes, titop_mission_margins); then per
+ * requirement of the frequency-domain budget `<name>.fd` (rad, titop_mission_budget: the sensor
+ * noise floor; NaN when not evaluated); then `all_pass` (every phase stable with at least 6 dB
+ * and 30 deg disk-based). column returns NULL for i out of range. column_sense: +1 when a larger value
  * is worse (a requirement's value), -1 when a smaller one is (margins, pass flags, the science
  * time), 0 when neither (the phase start times); 0 for i out of range. */
 TITOP_API size_t titop_campaign_ncols(const titop_campaign *c);
@@ -108,7 +111,8 @@ TITOP_API int titop_campaign_column_sense(const titop_campaign *c, size_t i);
  *            TITOP_E_NOMEM.
  * Method:    titop_mission_new with the drawn values, the campaign's controller, method and
  *            the drawn seed, titop_mission_run, the compliance table; or titop_mission_margins
- *            at the drawn values. Deterministic: the same k gives the same bits in any process.
+ *            and titop_mission_budget at the drawn values. Deterministic: the same k gives the
+ *            same bits in any process.
  * Cost:      one mission (or one analysis). One campaign object per thread.
  * Verified:  tests/campaign/test_campaign_plan.c; tests/cli/test_cli_campaign.py (rerun
  *            bit-identical, = `titop mission` with the drawn --set values and --seed). */

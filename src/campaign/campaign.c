@@ -20,6 +20,10 @@
 #define SEED_BITS UINT64_C(0x1fffffffffffff) /* 53 bits: exact in a double (the results table) */
 #define MARGIN_GM_DB 6.0                       /* the margins a linear run must meet (issue 9) */
 #define MARGIN_PM_DEG 30.0
+/* A linear run's columns per analysed phase: disk-based (smallest over the axes) and classical margins */
+#define LIN_MCOLS 7
+static const char *const lin_suffix[LIN_MCOLS] = {".stable", ".gm_db", ".pm_deg", ".disk_alpha", ".multi_alpha",
+                                                  ".classical_pm_deg", ".delay_margin_s"};
 #define NAME_MAX_LEN 256 /* a column name; twice this: a run's message */
 
 struct titop_campaign {
@@ -35,6 +39,8 @@ struct titop_campaign {
   int *sense;        /* per column: +1 larger is worse, -1 smaller is worse, 0 neither */
   size_t nlin;       /* linear: the analysed phases */
   size_t *lin_phase;
+  size_t nlreq;      /* linear: the requirements of the frequency-domain budget */
+  size_t *lin_req;
   char *ctl, *ctl_args;
   int have_method;
   titop_sim_method method;
@@ -73,22 +79,41 @@ static titop_status plan_params(titop_campaign *c) {
   return TITOP_OK;
 }
 
-/* The linear analysis of the spacecraft at values: margins of each wheel phase at sample 0. */
-static titop_status analyse(const titop_campaign *c, const double *values, titop_mission_margin *out, size_t cap,
-                            size_t *nout) {
+/* The linear analysis of the spacecraft at values: margins of each wheel phase and the
+ * frequency-domain budget of its requirements, at sample 0 (the mission's values). */
+typedef struct lin_result {
+  size_t nm, nb;
+  titop_mission_margin *mm;       /* nph */
+  titop_mission_budget_entry *be; /* nreq */
+} lin_result;
+
+static titop_status analyse(const titop_campaign *c, const double *values, lin_result *r) {
+  size_t nph = titop_scenario_nphases(c->sc), nrq = titop_scenario_nreqs(c->sc);
   titop_mission *m = NULL;
   char msg[NAME_MAX_LEN * 2] = "";
+  r->nm = r->nb = 0;
+  r->mm = calloc(nph ? nph : 1, sizeof *r->mm);
+  r->be = calloc(nrq ? nrq : 1, sizeof *r->be);
+  if (!r->mm || !r->be) TITOP_FAIL(TITOP_E_NOMEM, "the analysis");
   titop_status st = titop_mission_new(c->spec, c->sc, c->np, c->pname, values, &m), s2;
-  if (st >= 0 && (s2 = titop_mission_margins(m, c->spec, 0, 0, cap, out, nout)) != TITOP_OK) st = s2;
+  if (st >= 0 && (s2 = titop_mission_margins(m, c->spec, 0, 0, nph, r->mm, &r->nm)) != TITOP_OK && (s2 < 0 || !st))
+    st = s2;
+  if (st >= 0 && (s2 = titop_mission_budget(m, c->spec, 0, 0, nrq, r->be, &r->nb)) != TITOP_OK && (s2 < 0 || !st))
+    st = s2;
   if (st != TITOP_OK) snprintf(msg, sizeof msg, "%s", titop_errmsg());
   titop_mission_free(m); /* may reset the message: the analysis's is restored */
   if (st != TITOP_OK) return titop__err_set(st, "run", "%s", msg);
   return st;
 }
 
+static void lin_free(lin_result *r) {
+  free(r->mm);
+  free(r->be);
+}
+
 static titop_status plan_columns(titop_campaign *c) {
   size_t nph = titop_scenario_nphases(c->sc), nrq = titop_scenario_nreqs(c->sc);
-  size_t cap = c->kind == TITOP_CAMPAIGN_MISSION ? 2 * nrq + nph + 2 : 5 * nph + 1;
+  size_t cap = c->kind == TITOP_CAMPAIGN_MISSION ? 2 * nrq + nph + 2 : LIN_MCOLS * nph + nrq + 1;
   c->col = calloc(cap, sizeof *c->col);
   c->sense = calloc(cap, sizeof *c->sense);
   if (!c->col || !c->sense) TITOP_FAIL(TITOP_E_NOMEM, "%zu columns", cap);
@@ -107,25 +132,30 @@ static titop_status plan_columns(titop_campaign *c) {
     if (st >= 0) st = add_col(c, "science_time", "", -1);
     return st >= 0 ? add_col(c, "all_pass", "", -1) : st;
   }
-  /* linear: which phases the margins analyse, found on the nominal spacecraft */
+  /* linear: which phases and requirements the analysis covers, found on the nominal spacecraft */
   double *nom = malloc((c->np ? c->np : 1) * sizeof *nom);
-  titop_mission_margin *mm = calloc(nph ? nph : 1, sizeof *mm);
-  size_t nm = 0;
-  if (!nom || !mm) st = TITOP_RAISE(TITOP_E_NOMEM, "the nominal analysis");
+  lin_result r = {0, 0, NULL, NULL};
+  if (!nom) st = TITOP_RAISE(TITOP_E_NOMEM, "the nominal analysis");
   for (size_t i = 0; st >= 0 && i < c->np; i++) nom[i] = c->par[i].nominal;
-  if (st >= 0 && (st = analyse(c, nom, mm, nph, &nm)) < 0) titop__err_wrap(st, "titop_campaign_new (nominal)");
-  if (st >= 0 && !(c->lin_phase = calloc(nm ? nm : 1, sizeof *c->lin_phase)))
+  if (st >= 0 && (st = analyse(c, nom, &r)) < 0) titop__err_wrap(st, "titop_campaign_new (nominal)");
+  if (st >= 0 && (!(c->lin_phase = calloc(r.nm ? r.nm : 1, sizeof *c->lin_phase)) ||
+                  !(c->lin_req = calloc(r.nb ? r.nb : 1, sizeof *c->lin_req))))
     st = TITOP_RAISE(TITOP_E_NOMEM, "phases");
-  static const char *const suffix[5] = {".stable", ".gm_db", ".pm_deg", ".disk_alpha", ".multi_alpha"};
-  for (size_t i = 0; st >= 0 && i < nm; i++) {
+  for (size_t i = 0; st >= 0 && i < r.nm; i++) {
     titop_scenario_phase p;
-    titop_scenario_get_phase(c->sc, mm[i].phase, &p);
-    c->lin_phase[c->nlin++] = mm[i].phase;
-    for (int s = 0; s < 5 && st >= 0; s++) st = add_col(c, p.name, suffix[s], -1);
+    titop_scenario_get_phase(c->sc, r.mm[i].phase, &p);
+    c->lin_phase[c->nlin++] = r.mm[i].phase;
+    for (int k = 0; k < LIN_MCOLS && st >= 0; k++) st = add_col(c, p.name, lin_suffix[k], -1);
+  }
+  for (size_t i = 0; st >= 0 && i < r.nb; i++) {
+    titop_scenario_req q;
+    titop_scenario_get_req(c->sc, r.be[i].req, &q);
+    c->lin_req[c->nlreq++] = r.be[i].req;
+    st = add_col(c, q.name, ".fd", 1);
   }
   if (st >= 0) st = add_col(c, "all_pass", "", -1);
   free(nom);
-  free(mm);
+  lin_free(&r);
   return st;
 }
 
@@ -158,6 +188,7 @@ void titop_campaign_free(titop_campaign *c) {
   free(c->par);
   free(c->pname);
   free(c->lin_phase);
+  free(c->lin_req);
   free(c->ctl);
   free(c->ctl_args);
   free(c);
@@ -260,26 +291,31 @@ static titop_status fly(const titop_campaign *c, const double *values, uint64_t 
   return st;
 }
 
-/* A linear run: the margins of each analysed phase (columns of plan_columns). */
-static titop_status margins(const titop_campaign *c, const double *values, double *metrics) {
-  size_t nph = titop_scenario_nphases(c->sc), nm = 0;
-  titop_mission_margin *mm = calloc(nph ? nph : 1, sizeof *mm);
-  if (!mm) TITOP_FAIL(TITOP_E_NOMEM, "margins");
-  titop_status st = analyse(c, values, mm, nph, &nm);
-  if (st >= 0 && nm != c->nlin)
-    st = TITOP_RAISE(TITOP_E_STATE, "%zu phases analysed, the nominal had %zu", nm, c->nlin);
+/* A linear run: the margins of each analysed phase and the budget of its requirements (columns
+ * of plan_columns). */
+static titop_status linear(const titop_campaign *c, const double *values, double *metrics) {
+  lin_result r = {0, 0, NULL, NULL};
+  titop_status st = analyse(c, values, &r);
+  if (st >= 0 && (r.nm != c->nlin || r.nb != c->nlreq))
+    st = TITOP_RAISE(TITOP_E_STATE, "%zu phases and %zu requirements analysed, the nominal had %zu and %zu", r.nm,
+                     r.nb, c->nlin, c->nlreq);
   int all = 1;
-  for (size_t i = 0; st >= 0 && i < nm; i++) {
-    const titop_mission_margin *r = &mm[i];
-    double gm = INFINITY, pm = INFINITY, al = INFINITY;
-    for (int a = 0; a < 3; a++) gm = fmin(gm, r->gm_db[a]), pm = fmin(pm, r->pm_deg[a]), al = fmin(al, r->alpha[a]);
-    double *o = metrics + 5 * i;
-    o[0] = r->stable, o[1] = r->stable ? gm : NAN, o[2] = r->stable ? pm : NAN, o[3] = r->stable ? al : NAN;
-    o[4] = r->stable ? r->multi_alpha : NAN;
-    all &= r->stable && gm >= MARGIN_GM_DB && pm >= MARGIN_PM_DEG;
+  for (size_t i = 0; st >= 0 && i < r.nm; i++) {
+    const titop_mission_margin *q = &r.mm[i];
+    double gm = INFINITY, pm = INFINITY, al = INFINITY, cpm = INFINITY, dm = INFINITY;
+    for (int a = 0; a < 3; a++) {
+      gm = fmin(gm, q->gm_db[a]), pm = fmin(pm, q->pm_deg[a]), al = fmin(al, q->alpha[a]);
+      cpm = fmin(cpm, fabs(q->cpm_deg[a])), dm = fmin(dm, q->dm[a]);
+    }
+    double *o = metrics + LIN_MCOLS * i, v[LIN_MCOLS] = {q->stable, gm, pm, al, q->multi_alpha, cpm, dm};
+    o[0] = v[0];
+    for (int k = 1; k < LIN_MCOLS; k++) o[k] = q->stable ? v[k] : NAN;
+    all &= q->stable && gm >= MARGIN_GM_DB && pm >= MARGIN_PM_DEG;
   }
-  if (st >= 0) metrics[5 * nm] = all;
-  free(mm);
+  for (size_t i = 0; st >= 0 && i < r.nb; i++)
+    metrics[LIN_MCOLS * r.nm + i] = r.be[i].evaluated ? r.be[i].value : NAN;
+  if (st >= 0) metrics[LIN_MCOLS * r.nm + r.nb] = all;
+  lin_free(&r);
   return st;
 }
 
@@ -293,7 +329,7 @@ titop_status titop_campaign_run(titop_campaign *c, uint64_t k, double *metrics, 
   if (!values) TITOP_FAIL(TITOP_E_NOMEM, "run %llu's values", (unsigned long long)k);
   uint64_t seed = 0;
   titop_status st = titop_campaign_draw(c, k, values, &seed);
-  if (st >= 0) st = c->kind == TITOP_CAMPAIGN_MISSION ? fly(c, values, seed, metrics) : margins(c, values, metrics);
+  if (st >= 0) st = c->kind == TITOP_CAMPAIGN_MISSION ? fly(c, values, seed, metrics) : linear(c, values, metrics);
   free(values);
   *run_status = st;
   if (cap) snprintf(msg, cap, "%s", st == TITOP_OK ? "" : titop_errmsg());

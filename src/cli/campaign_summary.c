@@ -61,11 +61,17 @@ static cJSON *params_of(const camp_master *m, const camp_row *w) {
   return o;
 }
 
-/* The requirement bound of column j (a mission campaign's requirement value), else NaN. */
+/* The requirement bound of column j (a mission's requirement value, a linear campaign's
+ * frequency-domain `<name>.fd`), else NaN. */
 static double column_bound(const camp_master *m, size_t j) {
-  size_t i;
+  char name[512];
+  size_t i, len;
   titop_scenario_req q;
-  if (m->set.linear || titop_scenario_find_req(m->sc, titop_campaign_column(m->c, j), &i) != TITOP_OK) return NAN;
+  snprintf(name, sizeof name, "%s", titop_campaign_column(m->c, j));
+  len = strlen(name);
+  if (m->set.linear && len > 3 && strcmp(name + len - 3, ".fd") == 0) name[len - 3] = '\0';
+  else if (m->set.linear) return NAN;
+  if (titop_scenario_find_req(m->sc, name, &i) != TITOP_OK) return NAN;
   titop_scenario_get_req(m->sc, i, &q);
   return q.bound;
 }

@@ -1,8 +1,8 @@
 /* test_campaign_plan.c -- the plan of a campaign (titop/campaign.h, issue 10).
  * Oracles: run k's spacecraft is the LFT's titop_lft_sample(L, seed, k) (a different code path:
  * the spec's parameter records vs the built LFT's blocks); the linear run's margins equal
- * titop_mission_margins' sample k + 1 of the nominal mission (plant from the LFT sampled, law
- * designed on the nominal: two constructions); the order statistic against an independent
+ * titop_mission_margins' and titop_mission_budget's sample k + 1 of the nominal mission (plant
+ * from the LFT sampled, law designed on the nominal: two constructions); the order statistic against an independent
  * binomial computation (the lower tail by the pmf recurrence) and the published run counts
  * 59 / 299 / 1109 (simulation.md H.3); bad arguments. */
 #include <math.h>
@@ -124,29 +124,40 @@ static void test_linear_is_margins_sample(void **state) {
   open_rigid(&f);
   titop_campaign *c = NULL;
   assert_int_equal(titop_campaign_new(f.spec, f.sc, TITOP_CAMPAIGN_LINEAR, SEED, &c), TITOP_OK);
-  assert_int_equal(titop_campaign_ncols(c), 11); /* coarse and fine: 5 each, all_pass */
+  /* coarse and fine: 7 margin columns each; the budget of APE2, RPE2, APE3, PDE3; all_pass */
+  assert_int_equal(titop_campaign_ncols(c), 19);
+  assert_string_equal(titop_campaign_column(c, 14), "APE2.fd");
+  assert_int_equal(titop_campaign_column_sense(c, 14), 1);
   titop_mission *m = NULL;
   assert_true(titop_mission_new(f.spec, f.sc, 0, NULL, NULL, &m) >= 0);
   titop_mission_margin mm[16];
-  size_t n = 0;
+  titop_mission_budget_entry be[32];
+  size_t n = 0, nb = 0;
   assert_int_equal(titop_mission_margins(m, f.spec, 3, SEED, 16, mm, &n), TITOP_OK);
+  assert_true(titop_mission_budget(m, f.spec, 3, SEED, 32, be, &nb) >= 0);
   assert_int_equal(n, 8);
-  double worst = 0.0;
+  assert_int_equal(nb, 16); /* 2 requirements per phase, 2 phases, 4 samples */
+  double worst = 0.0, worst_fd = 0.0;
   for (uint64_t k = 0; k < 3; k++) {
-    double x[16];
+    double x[32];
     titop_status rs;
     assert_int_equal(titop_campaign_run(c, k, x, &rs, NULL, 0), TITOP_OK);
-    assert_int_equal(rs, TITOP_OK);
+    assert_true(rs >= 0);
     for (size_t ph = 0; ph < 2; ph++) {
       const titop_mission_margin *r = &mm[4 * ph + k + 1]; /* phase-major, sample k + 1 */
       double al = fmin(r->alpha[0], fmin(r->alpha[1], r->alpha[2]));
-      assert_true(r->stable && x[5 * ph] == 1.0);
-      worst = fmax(worst, fabs(x[5 * ph + 3] - al) / al);
-      worst = fmax(worst, fabs(x[5 * ph + 4] - r->multi_alpha) / r->multi_alpha);
+      assert_true(r->stable && x[7 * ph] == 1.0);
+      worst = fmax(worst, fabs(x[7 * ph + 3] - al) / al);
+      worst = fmax(worst, fabs(x[7 * ph + 4] - r->multi_alpha) / r->multi_alpha);
+      for (size_t q = 0; q < 2; q++) { /* phase-major, then sample, then requirement */
+        const titop_mission_budget_entry *e = &be[8 * ph + 2 * (k + 1) + q];
+        assert_true(e->evaluated && e->sample == k + 1);
+        worst_fd = fmax(worst_fd, fabs(x[14 + 2 * ph + q] - e->value) / e->value);
+      }
     }
   }
-  printf("linear runs vs titop_mission_margins samples: disk margins agree to %.2e\n", worst);
-  assert_true(worst < 1e-8);
+  printf("linear runs vs titop_mission_margins / titop_mission_budget samples: %.2e / %.2e\n", worst, worst_fd);
+  assert_true(worst < 1e-8 && worst_fd < 1e-8);
   titop_mission_free(m);
   titop_campaign_free(c);
   close_rigid(&f);

@@ -239,6 +239,10 @@ def test_linear(tmp_path):
         for ph in ("coarse", "fine"):
             assert x[ph + ".stable"] == "1"
             assert 0 < float(x[ph + ".disk_alpha"]) < 2 and float(x[ph + ".gm_db"]) > 6
+            # the disk-based phase margin bounds the classical one from below
+            assert float(x[ph + ".classical_pm_deg"]) >= float(x[ph + ".pm_deg"]) and float(x[ph + ".delay_margin_s"]) > 0
+        for q in ("APE2", "RPE2", "APE3", "PDE3"):  # the frequency-domain budget: within the bounds, not zero
+            assert 0 < float(x[q + ".fd"]) < math.radians(5 / 3600)
         # the law is the nominal's: a heavier x axis lowers the x loop's gain and its margin moves
     alphas = [float(x["coarse.disk_alpha"]) for x in r]
     assert np.ptp(alphas) > 1e-4  # the dispersed plants against one law: the margins vary
