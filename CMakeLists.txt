@@ -107,7 +107,7 @@ install(TARGETS titop_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 file(RELATIVE_PATH TITOP_SCRIPT_DIR_REL "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/titop")
 target_compile_definitions(titop_cli PRIVATE TITOP_SCRIPT_DIR_REL="${TITOP_SCRIPT_DIR_REL}"
   TITOP_SCRIPT_DIR_SRC="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
-install(FILES scripts/plot_sigma.py scripts/mission_report.py scripts/campaign_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/titop)
+install(FILES scripts/plot_sigma.py scripts/mission_report.py scripts/campaign_report.py scripts/report_files.py DESTINATION ${CMAKE_INSTALL_DATADIR}/titop)
 
 # ---- install, CMake package, pkg-config -----------------------------------
 install(TARGETS titop titop_static EXPORT titopTargets

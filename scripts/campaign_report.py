@@ -32,23 +32,14 @@ try:
 except ImportError:
     sys.exit(3)
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report_files import atomic_write, save_png  # noqa: E402
+
 RAD2AS = 180.0 / math.pi * 3600.0
 
 
-def atomic_write(path, data, mode="w"):
-    tmp = path + ".tmp%d" % os.getpid()
-    with open(tmp, mode) as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
 def save(fig, path):
-    tmp = path + ".tmp%d.png" % os.getpid()
-    fig.savefig(tmp, dpi=90)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_png(fig, path, plt)
 
 
 def ranks(x):

@@ -35,6 +35,9 @@ try:
 except ImportError:
     sys.exit(3)
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from report_files import atomic_write, save_png  # noqa: E402
+
 RAD2AS = 180.0 / math.pi * 3600.0  # arcsec per rad
 PLOTS = [("attitude.png", "Attitude error per axis"), ("los.png", "Line-of-sight error"),
          ("wheels.png", "Reaction wheels"), ("thrusters.png", "Thrusters"),
@@ -49,20 +52,8 @@ def names(mat, key):
     return [x for x in s.split(",") if x]
 
 
-def atomic_write(path, data, mode="w"):
-    tmp = path + ".tmp%d" % os.getpid()
-    with open(tmp, mode) as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
 def save(fig, path):
-    tmp = path + ".tmp%d.png" % os.getpid()
-    fig.savefig(tmp, format="png", dpi=90)
-    plt.close(fig)
-    os.replace(tmp, path)
+    save_png(fig, path, plt)
 
 
 def phase_spans(ax, phases):
