@@ -52,6 +52,14 @@ def names(mat, key):
     return [x for x in s.split(",") if x]
 
 
+def table(title, note, head, rows):
+    """A report.md section: its title, its note and a table (nothing when there are no rows)."""
+    if not rows:
+        return []
+    return (["", "## " + title, "", note, "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            + ["| " + " | ".join(r) + " |" for r in rows])
+
+
 def save(fig, path):
     save_png(fig, path, plt)
 
@@ -216,10 +224,7 @@ def main(argv):
              "gain and phase margins bound the classical ones from below: GM+ >= disk GM, -GM- >= disk GM, "
              "PM >= disk PM. GM-/GM+: the classical gain-reduction and gain-increase margins at the phase "
              "crossings nearest 1; PM, DM: the classical phase and delay margins (titop_margins_siso).")
-    if mrows:
-        md += ["", "## Controller margins (disk-based and classical, loop-at-a-time, on the LFT)", "", mnote, "",
-               "| " + " | ".join(mhead) + " |", "|" + "---|" * len(mhead)]
-        md += ["| " + " | ".join(r) + " |" for r in mrows]
+    md += table("Controller margins (disk-based and classical, loop-at-a-time, on the LFT)", mnote, mhead, mrows)
     bg = res.get("budget", [])
     brows = []
     for b in [x for x in bg if x["sample"] == 0]:
@@ -238,10 +243,7 @@ def main(argv):
              "for the 2-axis LOS, 1 for RPE[pooled] (a windowed RMS). Not in the budget: sensor biases and the star "
              "tracker's LFE, wheel imbalance and harmonics, friction, the array drives, environment torques, latency, "
              "and the transients the time domain sees (slew, hand-over, sloshing).")
-    if brows:
-        md += ["", "## Time domain vs frequency-domain budget", "", bnote, "",
-               "| " + " | ".join(bhead) + " |", "|" + "---|" * len(bhead)]
-        md += ["| " + " | ".join(r) + " |" for r in brows]
+    md += table("Time domain vs frequency-domain budget", bnote, bhead, brows)
     md += ["", "## Plots", ""] + ["### %s\n\n![%s](%s)\n" % (t, t, f) for f, t in PLOTS]
     atomic_write(os.path.join(d, "report.md"), "\n".join(md) + "\n")
 

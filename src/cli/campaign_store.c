@@ -47,8 +47,7 @@ static char *dup_str(const char *s) {
   return d;
 }
 
-/* The whole file (caller frees), NULL with errno on failure. */
-static char *slurp(const char *path, size_t *len) {
+char *camp_read_file(const char *path, size_t *len) {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
   size_t cap = 4096, n = 0;
@@ -75,7 +74,7 @@ static char *slurp(const char *path, size_t *len) {
 
 static int hash_file(const char *verb, const char *path, char out[17]) {
   size_t n = 0;
-  char *b = slurp(path, &n);
+  char *b = camp_read_file(path, &n);
   if (!b) {
     fprintf(stderr, "titop %s: %s: cannot read: %s\n", verb, path, strerror(errno));
     return CLI_BAD_INPUT;
@@ -130,7 +129,7 @@ int camp_settings_resolve(const char *verb, camp_settings *s) {
 
 static const char *method_name(const camp_settings *s) {
   if (!s->have_method) return "default";
-  return s->method == TITOP_SIM_EXPRK4 ? "exprk4" : s->method == TITOP_SIM_CVODE ? "cvode" : "rk4";
+  return cli_method_name(s->method);
 }
 
 static char *settings_json(const camp_settings *s) {
@@ -183,7 +182,7 @@ int camp_settings_read(const char *verb, const char *dir, camp_settings *s) {
   char path[PATH_MAX];
   snprintf(path, sizeof path, "%s/campaign.json", dir);
   memset(s, 0, sizeof *s);
-  char *text = slurp(path, NULL);
+  char *text = camp_read_file(path, NULL);
   if (!text) {
     fprintf(stderr, "titop %s: %s: cannot read: %s (not a campaign directory?)\n", verb, path, strerror(errno));
     return CLI_BAD_INPUT;
@@ -203,10 +202,7 @@ int camp_settings_read(const char *verb, const char *dir, camp_settings *s) {
   if (!bad && !get_str(o, "method", &meth)) bad = "method";
   if (!bad && strcmp(meth, "default") != 0) {
     s->have_method = 1;
-    if (strcmp(meth, "rk4") == 0) s->method = TITOP_SIM_RK4;
-    else if (strcmp(meth, "exprk4") == 0) s->method = TITOP_SIM_EXPRK4;
-    else if (strcmp(meth, "cvode") == 0) s->method = TITOP_SIM_CVODE;
-    else bad = "method";
+    if (!cli_method_parse(meth, &s->method)) bad = "method";
   }
   if (!bad && !cJSON_IsNumber(v = cJSON_GetObjectItemCaseSensitive(o, "step"))) bad = "step";
   if (!bad) s->step = v->valuedouble;
@@ -415,7 +411,7 @@ static int load_rows(camp_master *m, const char *dir) {
     char tail[8];
     if (sscanf(e->d_name, "run_%llu.jso%1[n]%1s", &k, tail, tail + 2) != 2) continue; /* temporaries */
     snprintf(path, sizeof path, "%s/runs/%s", dir, e->d_name);
-    char *text = slurp(path, NULL);
+    char *text = camp_read_file(path, NULL);
     camp_row r;
     if (!text) {
       fprintf(stderr, "titop %s: %s: %s\n", m->verb, path, strerror(errno));

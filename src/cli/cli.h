@@ -59,6 +59,10 @@ typedef struct cli_model {
   titop_spec_build_info info;
 } cli_model;
 
+/* The simulator's integrators by name ("rk4", "exprk4", "cvode"): 1 and *m when s names one, else 0. */
+int cli_method_parse(const char *s, titop_sim_method *m);
+const char *cli_method_name(titop_sim_method m);
+
 void cli_build_defaults(cli_build *b);
 /* Apply one of OPT_REDUCE, OPT_NO_REDUCE, OPT_CLAMPED; CLI_USAGE on a bad value. */
 int cli_build_option(cli_build *b, int opt, const char *arg, const cli_verb *v);

@@ -96,6 +96,8 @@ int camp_master_merge(camp_master *m, size_t ndir, char **dirs);
 
 /* A number as JSON: finite values as numbers (round-trip digits), NaN as null, +-Inf as "inf"/"-inf". */
 struct cJSON *camp_jnum(double v);
+/* The whole file, NUL-terminated (caller frees); NULL with errno on failure; len may be NULL. */
+char *camp_read_file(const char *path, size_t *len);
 /* Write text to path atomically. CLI_OK or CLI_BAD_INPUT (message printed). */
 int camp_write_text(const char *verb, const char *path, const char *text);
 

@@ -157,3 +157,14 @@ int cli_print_modes(FILE *f, const char *verb, const titop_lft *l, size_t max) {
   free(z);
   return CLI_OK;
 }
+
+int cli_method_parse(const char *s, titop_sim_method *m) {
+  static const titop_sim_method all[3] = {TITOP_SIM_RK4, TITOP_SIM_EXPRK4, TITOP_SIM_CVODE};
+  for (int i = 0; i < 3; i++)
+    if (strcmp(s, cli_method_name(all[i])) == 0) return *m = all[i], 1;
+  return 0;
+}
+
+const char *cli_method_name(titop_sim_method m) {
+  return m == TITOP_SIM_EXPRK4 ? "exprk4" : m == TITOP_SIM_CVODE ? "cvode" : "rk4";
+}

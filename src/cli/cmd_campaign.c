@@ -95,10 +95,7 @@ static int parse_run(int argc, char **argv, const cli_verb *v, run_args *a) {
       }
       case OPT_METHOD:
         s->have_method = 1;
-        if (strcmp(optarg, "rk4") == 0) s->method = TITOP_SIM_RK4;
-        else if (strcmp(optarg, "exprk4") == 0) s->method = TITOP_SIM_EXPRK4;
-        else if (strcmp(optarg, "cvode") == 0) s->method = TITOP_SIM_CVODE;
-        else return cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
+        if (!cli_method_parse(optarg, &s->method)) return cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
         break;
       case OPT_STEP:
         s->step = strtod(optarg, &end);
@@ -179,7 +176,7 @@ static int rerun_report(const camp_settings *s, const titop_campaign *c, uint64_
     }
     if (s->have_method) {
       argv[na++] = "--method";
-      argv[na++] = s->method == TITOP_SIM_EXPRK4 ? "exprk4" : s->method == TITOP_SIM_CVODE ? "cvode" : "rk4";
+      argv[na++] = (char *)cli_method_name(s->method);
     }
     if (s->step > 0.0) snprintf(steptxt, sizeof steptxt, "%.17g", s->step), argv[na++] = "--step", argv[na++] = steptxt;
     if (s->controller) argv[na++] = "--controller", argv[na++] = s->controller;
@@ -245,16 +242,7 @@ static int campaign_rerun(int argc, char **argv, const cli_verb *v) {
   if (rc == CLI_OK) rc = camp_open("campaign", &s, &spec, &sc, &cp);
   if (rc == CLI_OK) {
     snprintf(path, sizeof path, "%s/runs/run_%06llu.json", dir, (unsigned long long)k);
-    FILE *f = fopen(path, "rb");
-    if (f) {
-      fseek(f, 0, SEEK_END);
-      long len = ftell(f);
-      rewind(f);
-      old = malloc((size_t)(len > 0 ? len : 0) + 1);
-      if (old) old[fread(old, 1, (size_t)(len > 0 ? len : 0), f)] = '\0';
-      fclose(f);
-    }
-    if (!old) {
+    if (!(old = camp_read_file(path, NULL))) {
       fprintf(stderr, "titop campaign: %s: run %llu was not recorded (not run yet, or another shard's)\n", path,
               (unsigned long long)k);
       rc = CLI_BAD_INPUT;

@@ -96,10 +96,7 @@ static int parse(int argc, char **argv, const cli_verb *v, mission_args *a) {
       case OPT_NOREPORT: a->noreport = 1; break;
       case OPT_METHOD:
         a->have_method = 1;
-        if (strcmp(optarg, "rk4") == 0) a->method = TITOP_SIM_RK4;
-        else if (strcmp(optarg, "exprk4") == 0) a->method = TITOP_SIM_EXPRK4;
-        else if (strcmp(optarg, "cvode") == 0) a->method = TITOP_SIM_CVODE;
-        else return cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
+        if (!cli_method_parse(optarg, &a->method)) return cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
         break;
       case OPT_STEP:
         a->step = strtod(optarg, &end);

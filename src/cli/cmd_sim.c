@@ -131,7 +131,7 @@ static int write_mat(const sim_args *a, titop_sim *sim, const char *status, cons
                           {"output_names", 0, 0, NULL, yn},
                           {"input_names", 0, 0, NULL, un},
                           {"settings", 1, 4, settings, NULL},
-                          {"method", 0, 0, NULL, a->method == TITOP_SIM_CVODE ? "cvode" : a->method == TITOP_SIM_EXPRK4 ? "exprk4" : "rk4"},
+                          {"method", 0, 0, NULL, cli_method_name(a->method)},
                           {"spec", 0, 0, NULL, titop_spec_name(spec)[0] ? titop_spec_name(spec) : a->spec},
                           {"controller", 0, 0, NULL, a->controller ? a->controller : ""},
                           {"status", 0, 0, NULL, status}};
@@ -229,10 +229,7 @@ static int parse(int argc, char **argv, const cli_verb *v, int lin, sim_args *a)
       case OPT_IDEAL: a->ideal = 1; break;
       case OPT_EFFECTS: a->effects = 1; break;
       case OPT_METHOD:
-        if (strcmp(optarg, "rk4") == 0) a->method = TITOP_SIM_RK4;
-        else if (strcmp(optarg, "cvode") == 0) a->method = TITOP_SIM_CVODE;
-        else if (strcmp(optarg, "exprk4") == 0) a->method = TITOP_SIM_EXPRK4;
-        else rc = cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
+        if (!cli_method_parse(optarg, &a->method)) rc = cli_usage(v, "--method %s: expected rk4, exprk4 or cvode", optarg);
         break;
       case OPT_SEED:
         a->seed = strtoull(optarg, &end, 0);
