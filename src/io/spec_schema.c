@@ -489,6 +489,7 @@ static const spec_field F_CONTROLLER[] = {
     {"gains", &T_NUMS, 0, "explicit gains (law-specific order)"},
     {"notches", &T_NUMS, 0, "notch-filter frequencies, rad/s"},
     {"rolloff", &T_NUMBER, 0, "roll-off filter frequency, rad/s"},
+    {"wheel_speed", &T_NUMBER, 0, "wheels' operating speed the null-space loop sets, rad/s (0: the initial speeds)"},
     {"library", &T_STRING, 0, "shared library of a user controller"},
     {"description", &T_STRING, 0, "free text"},
     END_FIELDS};

@@ -12,8 +12,13 @@
  *   filters            T_fb through a roll-off w_r^2 / (s^2 + 1.4 w_r s + w_r^2) and notches at the
  *                      structural frequencies, per axis (ctl_filter.c)
  *   command            T = T_fb,f + J a_ref + w x (J w + h_w)  (feed-forward, gyroscopic terms)
- *   allocation         wheels: tau = -A^+ T - k_n I_w (n . (Omega - Omega_0)) n, scaled into the
- *                      torque limits; thrusters: f >= 0 minimising |B_T f - T|^2 + (w_F |B_F f|)^2
+ *   allocation         wheels: tau = -A^+ T - k_n I_w (n . (Omega - Omega_t)) n, scaled into the
+ *                      torque limits, Omega_t = Omega_0 + (c_t - n . Omega_0) n the speeds the
+ *                      null-space loop holds: c_t = n . Omega_0 (the initial speeds), or with an
+ *                      operating speed B (wheel_speed) c_t = sgn(n . Omega_0) N B / sum |n_i|, whose
+ *                      wheels turn at a mean |Omega_i| = B at zero body momentum (a symmetric
+ *                      pyramid: every one at B) [ctl-bias]; the null-space torque is capped at
+ *                      NULL_TFRAC of each wheel's limit, so a spin-up leaves the rest to the law; thrusters: f >= 0 minimising |B_T f - T|^2 + (w_F |B_F f|)^2
  *                      (NNLS: couples, no net force), each thrust through an impulse modulator
  *                      (a pulse when the impulse asked for since the last one reaches the impulse
  *                      bit, so small torques are delivered on average instead of lost) [ctl-mod];
@@ -33,6 +38,7 @@
 #define NOTCH_ZZ 0.02       /* notch zeros' damping: depth 20 log10(0.02 / 0.4) = -26 dB */
 #define NOTCH_ZP 0.4        /* notch poles' damping: width about +-40 % of the frequency */
 #define NULL_GAIN 0.01      /* null-space wheel-speed loop, 1/s */
+#define NULL_TFRAC 0.25     /* the null-space loop's share of a wheel's torque limit (a spin-up) */
 #define FORCE_WEIGHT 0.5    /* m: a newton of net thrust weighs as 0.5 N m of torque error */
 
 static void matvec3(const double *A, const double *x, double *y) {
@@ -47,11 +53,26 @@ void ctl__law_init(ctl_law *l) {
   }
 }
 
+/* The null-space coordinate [ctl-bias] the wheels are held at: n . Omega_0, or the operating speed B's. */
+static double null_target(const ctl_design *d, const ctl_law *l) {
+  double c0 = 0.0, s = 0.0;
+  for (size_t i = 0; i < d->nw; i++) c0 += d->wnull[i] * d->wspeed0[i], s += fabs(d->wnull[i]);
+  if (!(l->wbias > 0.0) || !(s > 0.0)) return c0;
+  return (c0 < 0.0 ? -1.0 : 1.0) * (double)d->nw * l->wbias / s;
+}
+
 /* Wheel torques for the body torque T (on the spacecraft), with the null-space speed loop. */
-static void wheels(const ctl_design *d, const double *y, const double T[3], double *u) {
-  double tau[CTL_MAXWHEEL], nh = 0.0, scale = 1.0;
+static void wheels(const ctl_design *d, const ctl_law *l, const double *y, const double T[3], double *u) {
+  double tau[CTL_MAXWHEEL], nh = 0.0, scale = 1.0, c0 = 0.0, dc;
+  for (size_t i = 0; i < d->nw; i++) c0 += d->wnull[i] * d->wspeed0[i];
+  dc = null_target(d, l) - c0; /* 0 without an operating speed: Omega_t = Omega_0 bit for bit */
   for (size_t i = 0; i < d->nw; i++)
-    if (d->wy[i] != SIZE_MAX) nh += d->wnull[i] * (y[d->wy[i]] - d->wspeed0[i]);
+    if (d->wy[i] != SIZE_MAX) nh += d->wnull[i] * (y[d->wy[i]] - (d->wspeed0[i] + dc * d->wnull[i]));
+  for (size_t i = 0; i < d->nw; i++) /* the cap: |k_n I_w nh n_i| <= NULL_TFRAC torque_max */
+    if (d->wtmax[i] > 0.0 && d->wnull[i] != 0.0) {
+      double cap = NULL_TFRAC * d->wtmax[i] / (NULL_GAIN * d->Iw[i] * fabs(d->wnull[i]));
+      nh = fmax(-cap, fmin(cap, nh));
+    }
   for (size_t i = 0; i < d->nw; i++) {
     tau[i] = -(d->wpinv[i] * T[0] + d->wpinv[i + d->nw] * T[1] + d->wpinv[i + 2 * d->nw] * T[2]);
     tau[i] -= NULL_GAIN * d->Iw[i] * nh * d->wnull[i];
@@ -145,7 +166,7 @@ titop_status ctl__baseline_step(ctl_baseline *c, size_t phase, double t, const d
   T[0] = c->tfb[0] + Ja[0] + w[1] * Jw[2] - w[2] * Jw[1];
   T[1] = c->tfb[1] + Ja[1] + w[2] * Jw[0] - w[0] * Jw[2];
   T[2] = c->tfb[2] + Ja[2] + w[0] * Jw[1] - w[1] * Jw[0];
-  if (l->use_wheels) wheels(d, y, T, u);
+  if (l->use_wheels) wheels(d, l, y, T, u);
   if (l->use_thr) {
     titop_status st = thrusters(c, T, u);
     if (st < 0) return st;

@@ -198,11 +198,12 @@ static titop_status make_law(titop_mission *m, const titop_spec *spec, size_t i,
       (st = spec__num_field(spec, c, "bandwidth", 0.0, &p, &l->wc)) < 0 ||
       (st = spec__num_field(spec, c, "damping", 0.7, &p, &l->zeta)) < 0 ||
       (st = spec__num_field(spec, c, "integrator_time", 0.0, &p, &l->ti)) < 0 ||
-      (st = spec__num_field(spec, c, "rolloff", 0.0, &p, &l->rolloff)) < 0)
+      (st = spec__num_field(spec, c, "rolloff", 0.0, &p, &l->rolloff)) < 0 ||
+      (st = spec__num_field(spec, c, "wheel_speed", 0.0, &p, &l->wbias)) < 0)
     return st;
-  if (!(*rate > 0.0) || !(l->wc > 0.0) || !(l->zeta > 0.0) || l->ti < 0.0 || l->rolloff < 0.0)
-    return spec__fail(spec, &p, TITOP_E_SPEC, "rate, bandwidth and damping must be > 0, integrator_time and "
-                                              "rolloff >= 0");
+  if (!(*rate > 0.0) || !(l->wc > 0.0) || !(l->zeta > 0.0) || l->ti < 0.0 || l->rolloff < 0.0 || l->wbias < 0.0)
+    return spec__fail(spec, &p, TITOP_E_SPEC, "rate, bandwidth and damping must be > 0, integrator_time, "
+                                              "rolloff and wheel_speed >= 0");
   const cJSON *n = spec__field(c, "notches"), *it;
   cJSON_ArrayForEach(it, n) {
     if (l->nnotch == CTL_MAXNOTCH) return spec__fail(spec, &p, TITOP_E_SPEC, "notches: at most %d", CTL_MAXNOTCH);
@@ -269,6 +270,10 @@ static titop_status make_law(titop_mission *m, const titop_spec *spec, size_t i,
   if (l->use_wheels && d->nw < 3)
     return titop__err_set(TITOP_E_SPEC, "titop_mission_new", "phase '%s': %zu wheels cannot give 3-axis torques",
                           ph.name, d->nw);
+  for (size_t j = 0; j < d->nw && l->use_wheels && l->wbias > 0.0; j++)
+    if (d->wy[j] == SIZE_MAX)
+      return spec__fail(spec, &p, TITOP_E_SPEC, "wheel_speed: the null-space loop reads the wheel speeds, and wheel "
+                                                "%zu has no tachometer", j + 1);
   return TITOP_OK;
 }
 

@@ -82,6 +82,8 @@ typedef struct ctl_law {
   double wc, zeta, ti;          /* bandwidth (rad/s), damping, integrator time (s, 0: none) */
   double rolloff, wfsm;         /* roll-off frequency (rad/s, 0: none); FSM loop bandwidth (rad/s) */
   double wfsmi;                 /* the FSM loop's PI zero (rad/s, 0: a pure integrator) */
+  double wbias;                 /* the wheels' operating speed the null-space loop sets, rad/s (0: keep
+                                   the initial speeds' null component) [ctl-bias] */
   size_t nnotch;
   double notch[CTL_MAXNOTCH];
   size_t yq, yw, ylos, ylosv;   /* first output of the attitude sensor (quaternion), rate sensor,

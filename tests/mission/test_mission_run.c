@@ -25,7 +25,13 @@
  *     phase crossings by bisection on atan2(k_d w - k_i / w, k_p) = 2 atan(w ts / 4) (the PID's
  *     lead against the Pade delay's lag: one below and one above the crossover), the gain
  *     margins w^2 / (jr |PID(jw)|) there; and on every sample classical >= disk-based.
- *  6. bad input: each error names its culprit (a negative FSM gain: gains[1]). */
+ *  6. the wheels' operating speed [ctl-bias] (wheel_speed B, torque_max 0.2 N m): from rest the
+ *     null-space coordinate c = n . Omega (n = (1, -1, 1, -1) / 2 up to sign, the pyramid's null
+ *     vector) follows the exact sampled recursion c_{k+1} = c_k - k_n ts sat(c_k - c_t) with
+ *     c_t = 4 B / sum |n_i| = 2 B and the cap NULL_TFRAC torque_max / (k_n I_a |n_i|) (a ramp of
+ *     1 rad/s^2 per wheel, then the 100 s exponential), every wheel turns at +-c / 2, and the bus
+ *     does not move (the null-space torques sum to zero on it).
+ *  7. bad input: each error names its culprit (a negative FSM gain: gains[1]). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -63,6 +69,9 @@ static void wheel_pos(int k, double p[3]) {
   p[0] = 0.4 * cos(az), p[1] = 0.4 * sin(az), p[2] = 0.1;
 }
 
+static const char *wheel_extra = "";  /* more fields of every wheel (test_wheel_bias) */
+static const char *sensor_extra = ""; /* more sensors (test_wheel_bias: the tachometers) */
+
 static char *spec_text(const char *ctl) {
   static char buf[16384];
   char *p = buf;
@@ -79,12 +88,12 @@ static char *spec_text(const char *ctl) {
     wheel_axis(k, a);
     p += sprintf(p, ",\n {\"name\": \"rw%d\", \"type\": \"wheel\", \"parent\": \"bus\", \"port\": \"w%d\", "
                     "\"axis\": [%.17g, %.17g, %.17g], \"mass\": 5, \"axial_inertia\": 0.05, \"transverse_inertia\": 0.03, "
-                    "\"speed\": 0}", k + 1, k + 1, a[0], a[1], a[2]);
+                    "\"speed\": 0%s}", k + 1, k + 1, a[0], a[1], a[2], wheel_extra);
   }
   p += sprintf(p, "],\n \"sensors\": [{\"name\": \"STR\", \"type\": \"star_tracker\", \"body\": \"bus\", \"position\": "
                   "[0, 0, 0.5], \"orientation\": {\"axis\": [0, 1, 0], \"angle\": 0.5}},\n"
-                  "  {\"name\": \"GYR\", \"type\": \"gyro\", \"body\": \"bus\", \"position\": [0, 0, 0]}],\n"
-                  " \"thrusters\": [");
+                  "  {\"name\": \"GYR\", \"type\": \"gyro\", \"body\": \"bus\", \"position\": [0, 0, 0]}%s],\n"
+                  " \"thrusters\": [", sensor_extra);
   for (int j = 0; j < 12; j++)
     p += sprintf(p, "%s{\"name\": \"THR%d\", \"body\": \"bus\", \"position\": [%g, %g, %g], \"direction\": [%g, %g, %g]}",
                  j ? ", " : "", j + 1, THR[j][0], THR[j][1], THR[j][2], THR[j][3], THR[j][4], THR[j][5]);
@@ -397,6 +406,56 @@ static void expect(const char *ctl, const char *scen, titop_status code, const c
   release(&f);
 }
 
+static void test_wheel_bias(void **state) {
+  (void)state;
+  const double B = 200.0, KN = 0.01, TMAX = 0.2, FRAC = 0.25, T_END = 150.0; /* ctl_baseline.c's NULL_* */
+  fixture f;
+  wheel_extra = ", \"torque_max\": 0.2";
+  sensor_extra = ", {\"name\": \"T1\", \"type\": \"tachometer\", \"wheel\": \"rw1\"}, {\"name\": \"T2\", \"type\": "
+                 "\"tachometer\", \"wheel\": \"rw2\"}, {\"name\": \"T3\", \"type\": \"tachometer\", \"wheel\": \"rw3\"}, "
+                 "{\"name\": \"T4\", \"type\": \"tachometer\", \"wheel\": \"rw4\"}";
+  titop_status st = make(&f, "\"rw\": {\"type\": \"pid\", \"rate\": 10, \"bandwidth\": 0.3, \"damping\": 0.8, "
+                             "\"integrator_time\": 40, \"wheel_speed\": 200}",
+                         scenario_text("rw", "rw?.Tm", "rw", "rw?.Tm", T_END, T_END + 3.0, 0.0, "\"STR\", \"GYR\""));
+  wheel_extra = sensor_extra = "";
+  if (st < 0) fail_msg("%s", titop_errmsg());
+  assert_int_equal(titop_mission_run(f.m), TITOP_OK);
+  titop_sim *sim = titop_mission_sim(f.m);
+  const double *x, *t;
+  size_t nrow, n, trow, tn, iw[4];
+  assert_int_equal(titop_sim_history(sim, TITOP_SIM_STATES, &x, &nrow, &n), TITOP_OK);
+  assert_int_equal(titop_sim_history(sim, TITOP_SIM_TIME, &t, &trow, &tn), TITOP_OK);
+  for (int k = 0; k < 4; k++) {
+    char nm[32];
+    snprintf(nm, sizeof nm, "rw%d.Omega", k + 1);
+    assert_int_equal(titop_sim_find(sim, TITOP_CHAN_STATE, nm, &iw[k]), TITOP_OK);
+  }
+  const double *h;
+  size_t hrow, hn;
+  assert_int_equal(titop_mission_history(f.m, &h, &hrow, &hn), TITOP_OK);
+  double sg = x[iw[0] + nrow * (n - 1)] > 0.0 ? 1.0 : -1.0, ct = 4.0 * B / 2.0, cap = FRAC * TMAX / (KN * IA * 0.5);
+  double c = 0.0, err = 0.0, att = 0.0, w_end = 0.0, c_end = 0.0;
+  size_t checked = 0;
+  for (size_t k = 0; k < n && t[k] <= T_END; k++) {
+    if (fabs(t[k] - TS * (double)checked) < 1e-9) { /* a controller sample: the recursion's c_k */
+      for (int i = 0; i < 4; i++)
+        err = fmax(err, fabs(x[iw[i] + nrow * k] - sg * (i % 2 ? -0.5 : 0.5) * c) / B);
+      w_end = fabs(x[iw[0] + nrow * k]), c_end = 0.5 * c;
+      c -= KN * TS * fmax(-cap, fmin(cap, c - ct));
+      checked++;
+    }
+  }
+  for (size_t k = 0; k < hn; k++)
+    for (int a = 0; a < 3; a++) att = fmax(att, fabs(h[1 + TITOP_MISSION_ATT + a + hrow * k]));
+  printf("wheel_speed %g rad/s from rest: %zu samples of the speeds vs the capped null-space recursion %.2e of B; "
+         "end speed %.4f rad/s (recursion %.4f); bus attitude %.2e rad\n",
+         B, checked, err, w_end, c_end, att);
+  assert_true(checked > 1000);
+  assert_true(err < 1e-9);
+  assert_true(att < 1e-10);
+  release(&f);
+}
+
 static void test_errors(void **state) {
   (void)state;
   const char *s2 = "\"STR\", \"GYR\"";
@@ -414,6 +473,10 @@ static void test_errors(void **state) {
          scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "bandwidth");
   expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2, \"gains\": [3, -1]}",
          scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "gains[1]");
+  expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2, \"wheel_speed\": -5}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "wheel_speed");
+  expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2, \"wheel_speed\": 5}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "no tachometer");
   fixture f;
   if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2)) < 0)
     fail_msg("%s", titop_errmsg());
@@ -432,7 +495,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_design),           cmocka_unit_test(test_step_thrusters),
       cmocka_unit_test(test_step_wheels),      cmocka_unit_test(test_handover_and_requirement),
-      cmocka_unit_test(test_margins),          cmocka_unit_test(test_errors),
+      cmocka_unit_test(test_margins),          cmocka_unit_test(test_wheel_bias),
+      cmocka_unit_test(test_errors),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
