@@ -18,7 +18,8 @@
  *                      operating speed B (wheel_speed) c_t = sgn(n . Omega_0) N B / sum |n_i|, whose
  *                      wheels turn at a mean |Omega_i| = B at zero body momentum (a symmetric
  *                      pyramid: every one at B) [ctl-bias]; the null-space torque is capped at
- *                      NULL_TFRAC of each wheel's limit, so a spin-up leaves the rest to the law; thrusters: f >= 0 minimising |B_T f - T|^2 + (w_F |B_F f|)^2
+ *                      NULL_TFRAC of each wheel's limit, so a spin-up leaves the rest to the law;
+ *                      thrusters: f >= 0 minimising |B_T f - T|^2 + (w_F |B_F f|)^2
  *                      (NNLS: couples, no net force), each thrust through an impulse modulator
  *                      (a pulse when the impulse asked for since the last one reaches the impulse
  *                      bit, so small torques are delivered on average instead of lost) [ctl-mod];
@@ -53,19 +54,18 @@ void ctl__law_init(ctl_law *l) {
   }
 }
 
-/* The null-space coordinate [ctl-bias] the wheels are held at: n . Omega_0, or the operating speed B's. */
-static double null_target(const ctl_design *d, const ctl_law *l) {
+/* c_t - n . Omega_0 [ctl-bias]: how far the operating speed B moves the null-space coordinate from the
+ * initial speeds' (0 without B, so that Omega_t = Omega_0 bit for bit). */
+static double null_shift(const ctl_design *d, const ctl_law *l) {
   double c0 = 0.0, s = 0.0;
   for (size_t i = 0; i < d->nw; i++) c0 += d->wnull[i] * d->wspeed0[i], s += fabs(d->wnull[i]);
-  if (!(l->wbias > 0.0) || !(s > 0.0)) return c0;
-  return (c0 < 0.0 ? -1.0 : 1.0) * (double)d->nw * l->wbias / s;
+  if (!(l->wbias > 0.0) || !(s > 0.0)) return 0.0;
+  return (c0 < 0.0 ? -1.0 : 1.0) * (double)d->nw * l->wbias / s - c0;
 }
 
 /* Wheel torques for the body torque T (on the spacecraft), with the null-space speed loop. */
 static void wheels(const ctl_design *d, const ctl_law *l, const double *y, const double T[3], double *u) {
-  double tau[CTL_MAXWHEEL], nh = 0.0, scale = 1.0, c0 = 0.0, dc;
-  for (size_t i = 0; i < d->nw; i++) c0 += d->wnull[i] * d->wspeed0[i];
-  dc = null_target(d, l) - c0; /* 0 without an operating speed: Omega_t = Omega_0 bit for bit */
+  double tau[CTL_MAXWHEEL], nh = 0.0, scale = 1.0, dc = null_shift(d, l);
   for (size_t i = 0; i < d->nw; i++)
     if (d->wy[i] != SIZE_MAX) nh += d->wnull[i] * (y[d->wy[i]] - (d->wspeed0[i] + dc * d->wnull[i]));
   for (size_t i = 0; i < d->nw; i++) /* the cap: |k_n I_w nh n_i| <= NULL_TFRAC torque_max */
