@@ -99,7 +99,8 @@ def main():
                            label="%g %% quantile bound (%d runs)" % (100 * q["probability"], q["runs"]))
         ax.set_xlabel(name + (" [arcsec]" if angle else ""))
         ax.set_ylabel("runs")
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:  # science_time has neither a bound nor a quantile line
+            ax.legend(fontsize=7)
         fig.tight_layout()
         hp = "hist_%s.png" % name.replace(".", "_")
         save(fig, os.path.join(d, hp))
