@@ -270,6 +270,9 @@ static titop_status make_law(titop_mission *m, const titop_spec *spec, size_t i,
   if (l->use_wheels && d->nw < 3)
     return titop__err_set(TITOP_E_SPEC, "titop_mission_new", "phase '%s': %zu wheels cannot give 3-axis torques",
                           ph.name, d->nw);
+  if (l->use_wheels && l->wbias > 0.0 && d->nw != 4) /* the null vector is the 4-wheel one (mission_design.c) */
+    return spec__fail(spec, &p, TITOP_E_SPEC, "wheel_speed: the null-space loop needs 4 wheels, the spacecraft has %zu",
+                      d->nw);
   for (size_t j = 0; j < d->nw && l->use_wheels && l->wbias > 0.0; j++)
     if (d->wy[j] == SIZE_MAX)
       return spec__fail(spec, &p, TITOP_E_SPEC, "wheel_speed: the null-space loop reads the wheel speeds, and wheel "

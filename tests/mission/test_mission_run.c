@@ -31,7 +31,8 @@
  *     c_t = 4 B / sum |n_i| = 2 B and the cap NULL_TFRAC torque_max / (k_n I_a |n_i|) (a ramp of
  *     1 rad/s^2 per wheel, then the 100 s exponential), every wheel turns at +-c / 2, and the bus
  *     does not move (the null-space torques sum to zero on it).
- *  7. bad input: each error names its culprit (a negative FSM gain: gains[1]). */
+ *  7. bad input: each error names its culprit (a negative FSM gain: gains[1]; a wheel_speed without
+ *     tachometers or on 3 wheels). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -71,19 +72,20 @@ static void wheel_pos(int k, double p[3]) {
 
 static const char *wheel_extra = "";  /* more fields of every wheel (test_wheel_bias) */
 static const char *sensor_extra = ""; /* more sensors (test_wheel_bias: the tachometers) */
+static int nwheel = 4;                /* wheels rw1.. of the spec (test_errors: 3, no null space) */
 
 static char *spec_text(const char *ctl) {
   static char buf[16384];
   char *p = buf;
   p += sprintf(p, "{\"titop\": 1, \"bodies\": [\n {\"name\": \"bus\", \"type\": \"rigid\", \"mass\": 500, "
                   "\"inertia\": [300, 250, 200], \"ports\": {");
-  for (int k = 0; k < 4; k++) {
+  for (int k = 0; k < nwheel; k++) {
     double r[3];
     wheel_pos(k, r);
     p += sprintf(p, "%s\"w%d\": [%.17g, %.17g, %.17g]", k ? ", " : "", k + 1, r[0], r[1], r[2]);
   }
   p += sprintf(p, "}}");
-  for (int k = 0; k < 4; k++) {
+  for (int k = 0; k < nwheel; k++) {
     double a[3];
     wheel_axis(k, a);
     p += sprintf(p, ",\n {\"name\": \"rw%d\", \"type\": \"wheel\", \"parent\": \"bus\", \"port\": \"w%d\", "
@@ -477,6 +479,10 @@ static void test_errors(void **state) {
          scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "wheel_speed");
   expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2, \"wheel_speed\": 5}",
          scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "no tachometer");
+  nwheel = 3;
+  expect("\"thr\": {\"rate\": 10, \"bandwidth\": 0.2}, \"rw\": {\"rate\": 10, \"bandwidth\": 0.2, \"wheel_speed\": 5}",
+         scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2), TITOP_E_SPEC, "needs 4 wheels");
+  nwheel = 4;
   fixture f;
   if (make(&f, CTL_DEFAULT, scenario_text("thr", "THR*", "rw", "rw?.Tm", 1, 3, THETA0, s2)) < 0)
     fail_msg("%s", titop_errmsg());
